@@ -1,0 +1,16 @@
+add_library(cubepack_engine
+  src/material.cpp
+  src/shape.cpp
+  src/damping_from_restitution.cpp
+  src/contact_model.cpp
+  src/neighbor_grid.cpp
+  src/simulation.cpp
+  src/simulation_step.cpp
+  src/time_step.cpp
+  src/integrator.cpp
+  src/sphere_positions.cpp
+  src/contact_list.cpp
+  src/contact_forces.cpp
+)
+target_include_directories(cubepack_engine PUBLIC include PRIVATE src)
+target_link_libraries(cubepack_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -1,0 +1,77 @@
+// Velocity Verlet for translation; for rotation a symplectic splitting of the free rigid body
+// (PHYSICS.md §3): the free rotor H = sum_k L_k^2 / (2 I_k) is split into its three terms, each of which is
+// an exact rotation about one principal axis, composed symmetrically as R1(h/2) R2(h/2) R3(h) R2(h/2) R1(h/2).
+// It conserves |L| exactly and the energy of a free asymmetric body to O(h^2) with no drift; torques enter
+// as kicks of the angular momentum in the two half steps.
+#include <omp.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "simulation_state.hpp"
+
+namespace cubepack {
+
+namespace {
+
+// Exact flow of L_k^2/(2 I_k) for time tau: the body turns by phi = tau L_k / I_k about principal axis k,
+// so the body-frame angular momentum turns by -phi about it.
+inline void rotateAboutAxis(int k, double tau, const Vec3& inv_inertia, Vec3& L, Quat& q) {
+  const double phi = tau * L[k] * inv_inertia[k];
+  const double c = std::cos(phi), s = std::sin(phi);
+  const int a = (k + 1) % 3, b = (k + 2) % 3;
+  const double La = L[a], Lb = L[b];
+  L[a] = c * La + s * Lb;
+  L[b] = -s * La + c * Lb;
+  const double ch = std::cos(0.5 * phi), sh = std::sin(0.5 * phi);
+  Quat turn(ch, 0, 0, 0);
+  turn.vec()[k] = sh;
+  q = q * turn;
+}
+
+}  // namespace
+
+void kickHalf(Simulation::State& s, double dt) {
+  const int n = s.bodyCount();
+  const double h = 0.5 * dt;
+#pragma omp parallel for num_threads(s.threads) schedule(static)
+  for (int b = 0; b < n; ++b) {
+    s.v[b] += (h * s.inv_mass[b]) * s.F[b];
+    s.L_body[b] += h * (s.q[b].conjugate() * s.T[b]);
+  }
+}
+
+void drift(Simulation::State& s, double dt) {
+  const int n = s.bodyCount();
+#pragma omp parallel for num_threads(s.threads) schedule(static)
+  for (int b = 0; b < n; ++b) {
+    s.x[b] += dt * s.v[b];
+    Vec3& L = s.L_body[b];
+    Quat& q = s.q[b];
+    const Vec3& inv_I = s.inv_inertia[b];
+    rotateAboutAxis(0, 0.5 * dt, inv_I, L, q);
+    rotateAboutAxis(1, 0.5 * dt, inv_I, L, q);
+    rotateAboutAxis(2, dt, inv_I, L, q);
+    rotateAboutAxis(1, 0.5 * dt, inv_I, L, q);
+    rotateAboutAxis(0, 0.5 * dt, inv_I, L, q);
+    q.normalize();
+  }
+}
+
+void checkFinite(const Simulation::State& s) {
+  const int n = s.bodyCount();
+  int bad = n;
+#pragma omp parallel for num_threads(s.threads) schedule(static) reduction(min : bad)
+  for (int b = 0; b < n; ++b) {
+    if (!(s.x[b].allFinite() && s.v[b].allFinite() && s.L_body[b].allFinite() && s.q[b].coeffs().allFinite()))
+      bad = std::min(bad, b);
+  }
+  if (bad == n) return;
+  std::ostringstream what;
+  const char* field = !s.x[bad].allFinite() ? "position" : !s.v[bad].allFinite() ? "velocity" : "rotation";
+  what << "step " << s.step << ": body " << bad << " has a non-finite " << field
+       << " (the time step is probably too large for the contact stiffness)";
+  throw SimulationError(s.step, bad, what.str());
+}
+
+}  // namespace cubepack

@@ -1,0 +1,187 @@
+#include "cubepack/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "simulation_state.hpp"
+
+namespace cubepack {
+
+Simulation::Simulation(const SimulationSettings& settings) : s_(std::make_unique<State>()) {
+  if (!(settings.time_step > 0)) throw std::invalid_argument("time_step must be > 0");
+  if (!(settings.skin > 0)) throw std::invalid_argument("skin must be > 0");
+  s_->settings = settings;
+  s_->particle_pair = pairParameters(settings.material, settings.material);
+  s_->wall_pair = pairParameters(settings.material, settings.wall_material);
+  s_->threads = settings.threads > 0 ? settings.threads : omp_get_num_procs();
+}
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
+
+int Simulation::addShape(const ShapeTemplate& shape) {
+  if (!(shape.mass > 0) || !(shape.inertia.minCoeff() > 0)) throw std::invalid_argument("shape without mass or inertia");
+  s_->shapes.push_back(shape);
+  return static_cast<int>(s_->shapes.size()) - 1;
+}
+
+int Simulation::addBody(const BodyInit& body) {
+  State& s = *s_;
+  if (body.shape < 0 || body.shape >= static_cast<int>(s.shapes.size())) throw std::invalid_argument("unknown shape id");
+  const ShapeTemplate& t = s.shapes[body.shape];
+  const int b = s.bodyCount();
+  s.shape.push_back(body.shape);
+  s.inv_mass.push_back(1.0 / t.mass);
+  s.inv_inertia.push_back(t.inertia.cwiseInverse());
+  s.x.push_back(body.position);
+  s.v.push_back(body.velocity);
+  s.q.push_back(Quat::Identity());
+  s.L_body.push_back(Vec3::Zero());
+  s.w.push_back(Vec3::Zero());
+  s.F.push_back(Vec3::Zero());
+  s.T.push_back(Vec3::Zero());
+  s.F_contact.push_back(Vec3::Zero());
+  for (std::size_t k = 0; k < t.centres.size(); ++k) {
+    if (!t.surface[k]) continue;
+    s.s_body.push_back(b);
+    s.s_element.push_back(static_cast<int>(k));
+    s.s_local.push_back(t.centres[k]);
+    s.s_radius.push_back(t.radii[k]);
+    s.s_pos.push_back(body.position);
+    s.s_pos_at_build.push_back(body.position);
+  }
+  s.sphere_begin.push_back(s.sphereCount());
+  const double r_min = *std::min_element(s.s_radius.begin(), s.s_radius.end());
+  s.skin_length = s.settings.skin * r_min;
+  setBodyState(b, body.position, body.orientation, body.velocity, body.angular_velocity);
+  return b;
+}
+
+int Simulation::addWall(const PlaneWall& wall) {
+  PlaneWall w = wall;
+  if (!(w.normal.norm() > 0)) throw std::invalid_argument("wall normal must not be zero");
+  w.normal.normalize();
+  if (w.motion.amplitude != 0) {
+    if (!(w.motion.axis.norm() > 0)) throw std::invalid_argument("wall motion axis must not be zero");
+    w.motion.axis.normalize();
+  }
+  s_->walls.push_back(w);
+  s_->list_current = false;
+  s_->forces_current = false;
+  return static_cast<int>(s_->walls.size()) - 1;
+}
+
+void Simulation::setBodyState(int b, const Vec3& position, const Quat& orientation, const Vec3& velocity,
+                              const Vec3& angular_velocity) {
+  State& s = *s_;
+  const ShapeTemplate& t = s.shapes[s.shape[b]];
+  s.x[b] = position;
+  s.v[b] = velocity;
+  s.q[b] = (orientation.normalized() * t.shape_to_principal.conjugate()).normalized();
+  // L in the principal frame = I * (R^T omega).
+  s.L_body[b] = t.inertia.cwiseProduct(s.q[b].conjugate() * angular_velocity);
+  s.w[b] = angular_velocity;
+  s.forces_current = false;
+  s.list_current = false;
+}
+
+double Simulation::time() const { return s_->time; }
+long Simulation::stepCount() const { return s_->step; }
+const SimulationSettings& Simulation::settings() const { return s_->settings; }
+const StepStats& Simulation::stats() const { return s_->stats; }
+int Simulation::bodyCount() const { return s_->bodyCount(); }
+int Simulation::wallCount() const { return static_cast<int>(s_->walls.size()); }
+const ShapeTemplate& Simulation::shape(int id) const { return s_->shapes.at(id); }
+int Simulation::bodyShape(int b) const { return s_->shape.at(b); }
+double Simulation::bodyMass(int b) const { return 1.0 / s_->inv_mass.at(b); }
+Vec3 Simulation::position(int b) const { return s_->x.at(b); }
+Quat Simulation::orientation(int b) const { return s_->q.at(b) * s_->shapes[s_->shape[b]].shape_to_principal; }
+Vec3 Simulation::velocity(int b) const { return s_->v.at(b); }
+Vec3 Simulation::angularVelocity(int b) const {
+  return s_->q.at(b) * s_->L_body[b].cwiseProduct(s_->inv_inertia[b]);
+}
+Vec3 Simulation::angularMomentum(int b) const { return s_->q.at(b) * s_->L_body[b]; }
+Vec3 Simulation::contactForce(int b) const { return s_->F_contact.at(b); }
+Vec3 Simulation::contactTorque(int b) const { return s_->T.at(b); }
+
+PlaneWall Simulation::wallAt(int k, double t) const {
+  PlaneWall w = s_->walls.at(k);
+  w.point += w.motion.displacement(t);
+  return w;
+}
+
+double Simulation::kineticEnergy() const {
+  const State& s = *s_;
+  double e = 0;
+  for (int b = 0; b < s.bodyCount(); ++b)
+    e += 0.5 * s.v[b].squaredNorm() / s.inv_mass[b] + 0.5 * s.L_body[b].cwiseAbs2().dot(s.inv_inertia[b]);
+  return e;
+}
+
+double Simulation::potentialEnergy() const {
+  const State& s = *s_;
+  double e = 0;
+  for (int b = 0; b < s.bodyCount(); ++b) e -= s.settings.gravity.dot(s.x[b]) / s.inv_mass[b];
+  return e;
+}
+
+std::vector<ContactRecord> Simulation::contacts() const {
+  const State& s = *s_;
+  std::vector<ContactRecord> out;
+  for (std::size_t p = 0; p < s.pair_out.size(); ++p) {
+    if (!(s.pair_out[p].overlap > 0)) continue;
+    const int i = s.pair_i[p], j = s.pairs.partner[p];
+    ContactRecord c;
+    c.body_i = s.s_body[i];
+    c.body_j = s.s_body[j];
+    c.sphere_i = s.s_element[i];
+    c.sphere_j = s.s_element[j];
+    c.normal = (s.s_pos[j] - s.s_pos[i]).normalized();
+    c.overlap = s.pair_out[p].overlap;
+    c.point = s.s_pos[i] + (s.s_radius[i] - 0.5 * c.overlap) * c.normal;
+    c.force = s.pair_out[p].force_i;
+    out.push_back(c);
+  }
+  for (std::size_t k = 0; k < s.wc_out.size(); ++k) {
+    if (!(s.wc_out[k].overlap > 0)) continue;
+    const int i = s.wc_sphere[k];
+    ContactRecord c;
+    c.body_i = s.s_body[i];
+    c.body_j = -1 - s.wc_wall[k];
+    c.sphere_i = s.s_element[i];
+    c.normal = -s.walls[s.wc_wall[k]].normal;
+    c.overlap = s.wc_out[k].overlap;
+    c.point = s.s_pos[i] + (s.s_radius[i] - 0.5 * c.overlap) * c.normal;
+    c.force = s.wc_out[k].force_i;
+    out.push_back(c);
+  }
+  return out;
+}
+
+Simulation::Overlap Simulation::largestOverlap() {
+  State& s = *s_;
+  updateSpheres(s);
+  Overlap worst;
+  PairList touching;
+  buildPairList(s.s_pos, s.s_radius, s.s_body, 0.0, s.threads, touching);
+  for (int i = 0; i + 1 < static_cast<int>(touching.row_start.size()); ++i)
+    for (int p = touching.row_start[i]; p < touching.row_start[i + 1]; ++p) {
+      const int j = touching.partner[p];
+      const double overlap = s.s_radius[i] + s.s_radius[j] - (s.s_pos[j] - s.s_pos[i]).norm();
+      const double fraction = overlap / std::min(s.s_radius[i], s.s_radius[j]);
+      if (fraction > worst.fraction) worst = {fraction, s.s_body[i], s.s_body[j]};
+    }
+  for (int k = 0; k < wallCount(); ++k) {
+    const PlaneWall w = wallAt(k, s.time);
+    for (int i = 0; i < s.sphereCount(); ++i) {
+      const double fraction = (s.s_radius[i] - (s.s_pos[i] - w.point).dot(w.normal)) / s.s_radius[i];
+      if (fraction > worst.fraction) worst = {fraction, s.s_body[i], -1 - k};
+    }
+  }
+  return worst;
+}
+
+}  // namespace cubepack

@@ -1,0 +1,86 @@
+#pragma once
+// The hot state of a Simulation in flat arrays, one per field, addressed by index (private to the engine).
+#include <vector>
+
+#include "cubepack/neighbor_grid.hpp"
+#include "cubepack/simulation.hpp"
+
+namespace cubepack {
+
+/// What one contact contributes to its bodies in one step.
+struct ContactOutput {
+  Vec3 force_i = Vec3::Zero();   ///< force on body i (N); body j gets -force_i
+  Vec3 torque_i = Vec3::Zero();  ///< torque on body i about its centre (N m)
+  Vec3 torque_j = Vec3::Zero();  ///< torque on body j about its centre (N m); unused for walls
+  double overlap = 0;            ///< > 0 while touching (m)
+};
+
+struct Simulation::State {
+  SimulationSettings settings;
+  PairParameters particle_pair;  ///< particle-particle law parameters
+  PairParameters wall_pair;      ///< particle-wall law parameters
+  int threads = 1;
+  double time = 0;
+  long step = 0;
+  StepStats stats;
+  bool forces_current = false;   ///< F and T belong to the current positions
+  bool list_current = false;     ///< the contact lists cover the current positions
+
+  double skin_length = 0;        ///< Verlet skin (m)
+
+  std::vector<ShapeTemplate> shapes;
+
+  // Bodies.
+  std::vector<int> shape;
+  std::vector<double> inv_mass;
+  std::vector<Vec3> inv_inertia;   ///< 1 / principal moments (1/(kg m^2))
+  std::vector<Vec3> x, v;          ///< centre of mass, velocity
+  std::vector<Quat> q;             ///< principal frame -> world
+  std::vector<Vec3> L_body;        ///< angular momentum in the principal frame (kg m^2/s)
+  std::vector<Vec3> w;             ///< angular velocity, world frame (derived from q and L_body)
+  std::vector<Vec3> F, T;          ///< total force (with gravity) and torque, world frame
+  std::vector<Vec3> F_contact;     ///< contact part of F
+  std::vector<int> sphere_begin{0};  ///< surface spheres of body b: sphere_begin[b] .. sphere_begin[b+1]-1
+
+  // Surface element spheres (interior ones never touch anything and are not kept here).
+  std::vector<int> s_body, s_element;
+  std::vector<Vec3> s_local;        ///< centre in the body's principal frame (m)
+  std::vector<double> s_radius;
+  std::vector<Vec3> s_pos;          ///< centre, world frame (m)
+  std::vector<Vec3> s_pos_at_build; ///< centre when the lists were built
+
+  // Walls.
+  std::vector<PlaneWall> walls;
+  std::vector<double> wall_offset_at_build;  ///< normal displacement of each wall when the lists were built
+
+  // Sphere-sphere candidate pairs (within the skin) with their tangential history and outputs.
+  PairList pairs;
+  std::vector<int> pair_i;          ///< first sphere of each pair (row of the compressed list)
+  std::vector<Vec3> pair_history;
+  std::vector<ContactOutput> pair_out;
+
+  // Sphere-wall candidates, sorted by sphere then wall.
+  std::vector<int> wc_sphere, wc_wall;
+  std::vector<Vec3> wc_history;
+  std::vector<ContactOutput> wc_out;
+
+  // For each body, the contacts it takes part in, in a fixed order, so forces are summed the same way on
+  // any thread count: entry e >= 0 is pair e/2 on side e%2 (0: i, 1: j); e < 0 is wall contact -1-e.
+  std::vector<int> incident_start, incident;
+
+  int bodyCount() const { return static_cast<int>(x.size()); }
+  int sphereCount() const { return static_cast<int>(s_body.size()); }
+  Vec3 wallDisplacement(int k, double t) const { return walls[k].motion.displacement(t); }
+  Vec3 wallVelocity(int k, double t) const { return walls[k].motion.velocity(t); }
+};
+
+// Stages of the time step (docs/step.md), each in its own file.
+void updateSpheres(Simulation::State& s);           // sphere world positions and body angular velocities
+bool listsNeedRebuild(const Simulation::State& s);  // has any gap closed by more than the skin?
+void rebuildContactLists(Simulation::State& s);     // new candidate lists, history carried over
+void computeForces(Simulation::State& s);           // contact laws, then per-body sums with gravity
+void kickHalf(Simulation::State& s, double dt);     // v += F/m dt/2, L += T dt/2
+void drift(Simulation::State& s, double dt);        // x += v dt, free-rotor rotation of q and L_body
+void checkFinite(const Simulation::State& s);       // throws SimulationError naming step and body
+
+}  // namespace cubepack

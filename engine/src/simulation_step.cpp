@@ -1,0 +1,30 @@
+// The time step, stage by stage (docs/step.md). Velocity Verlet: contact velocities are the half-step ones.
+#include "simulation_state.hpp"
+
+namespace cubepack {
+
+void Simulation::step() {
+  State& s = *s_;
+  const double dt = s.settings.time_step;
+  if (!s.forces_current) {  // first step, or the state was changed from outside
+    updateSpheres(s);
+    if (listsNeedRebuild(s)) rebuildContactLists(s);
+    computeForces(s);
+  }
+  kickHalf(s, dt);      // v(t + dt/2), L(t + dt/2) from F(t), T(t)
+  drift(s, dt);         // x(t + dt), q(t + dt)
+  s.time += dt;
+  ++s.step;
+  updateSpheres(s);     // element spheres follow their bodies
+  if (listsNeedRebuild(s)) rebuildContactLists(s);
+  computeForces(s);     // F(t + dt), T(t + dt)
+  kickHalf(s, dt);      // v(t + dt), L(t + dt)
+  updateSpheres(s);     // angular velocities for the new L
+  checkFinite(s);
+}
+
+void Simulation::run(long steps) {
+  for (long i = 0; i < steps; ++i) step();
+}
+
+}  // namespace cubepack

@@ -1,0 +1,17 @@
+// A rigid body is its pose: the element spheres' world positions and the body's world angular velocity are
+// derived from it once per step.
+#include "simulation_state.hpp"
+
+namespace cubepack {
+
+void updateSpheres(Simulation::State& s) {
+  const int n = s.bodyCount();
+#pragma omp parallel for num_threads(s.threads) schedule(static)
+  for (int b = 0; b < n; ++b) {
+    const Mat3 R = s.q[b].toRotationMatrix();
+    s.w[b] = R * s.L_body[b].cwiseProduct(s.inv_inertia[b]);
+    for (int k = s.sphere_begin[b]; k < s.sphere_begin[b + 1]; ++k) s.s_pos[k] = s.x[b] + R * s.s_local[k];
+  }
+}
+
+}  // namespace cubepack
