@@ -1,0 +1,40 @@
+# The everyday commands. `make run` and `make test` work on a fresh Debian 12 machine: they install what is
+# missing (scripts/setup.sh), configure and build first.
+#
+# BUILD_DIR and ASAN_DIR may be set to build elsewhere, e.g. `make test BUILD_DIR=build-mine ASAN_DIR=build-mine-asan`.
+
+BUILD_DIR ?= build
+ASAN_DIR ?= build-asan
+JOBS ?= $(shell nproc)
+# Tests whose name contains this are skipped in the sanitizer build (too slow there).
+ASAN_EXCLUDE ?= Slow
+
+.PHONY: all setup build run test test-asan bench clean
+
+all: build
+
+setup:
+	./scripts/setup.sh
+
+build: setup
+	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD_DIR) -j$(JOBS)
+
+run: build
+	./$(BUILD_DIR)/server/cubepack run examples/default.json --out runs/default
+
+test: build
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j2
+	$(MAKE) test-asan
+
+# AddressSanitizer + UndefinedBehaviorSanitizer build and its tests, without the slow ones.
+test-asan: setup
+	cmake -S . -B $(ASAN_DIR) -DCUBEPACK_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+	cmake --build $(ASAN_DIR) -j$(JOBS)
+	ctest --test-dir $(ASAN_DIR) --output-on-failure -j2 -E $(ASAN_EXCLUDE)
+
+bench: build
+	./bench/run.sh
+
+clean:
+	rm -rf $(BUILD_DIR) $(ASAN_DIR)

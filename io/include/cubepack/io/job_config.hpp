@@ -1,0 +1,104 @@
+#pragma once
+// A job as its JSON file gives it, read into typed structs with every default filled in, and written back.
+//
+// Only explicit-body jobs so far (ARCHITECTURE.md, "A job"): bodies, walls, gravity, a duration and a
+// recording interval. The vibrated-packing sections (particle, container, pour, vibration, relax, output)
+// come later; each top-level section has its own reader in job_config.cpp, so a new section is one more
+// reader and one more entry in the table of sections.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cubepack/material.hpp"
+#include "cubepack/shape.hpp"
+#include "cubepack/types.hpp"
+#include "cubepack/wall.hpp"
+
+namespace cubepack {
+
+/// One body of an explicit-body job.
+struct BodyConfig {
+  ShapeSpec shape;                              ///< its shape; sphere_radius always filled in (m)
+  Vec3 position = Vec3::Zero();                 ///< centre of mass (m)
+  Quat orientation = Quat::Identity();          ///< shape frame -> world, unit (-)
+  Vec3 velocity = Vec3::Zero();                 ///< (m/s)
+  Vec3 angular_velocity = Vec3::Zero();         ///< world frame (rad/s)
+};
+
+/// What is written to trajectory.csv.
+struct RecordConfig {
+  int every_steps = 100;  ///< one record every this many steps, plus step 0 and the last step (-)
+};
+
+/// A job: every field has its default, so a job file names only what it changes. Units are SI.
+struct JobConfig {
+  std::string name = "job";                 ///< used in the default output folder name
+  int seed = 1;                             ///< random seed (-)
+  Material material;                        ///< particle material
+  Material wall_material;                   ///< wall material
+  MassModel mass_model = MassModel::Union;  ///< "union" or "solid"
+  Vec3 gravity{0, 0, -9.81};                ///< (m/s^2)
+  std::optional<double> time_step;          ///< (s); empty: "auto", chosen by the engine from the shapes
+  std::optional<double> duration;           ///< simulated time (s); required when bodies are given
+  int threads = 0;                          ///< OpenMP threads; 0: all cores
+  std::vector<BodyConfig> bodies;           ///< explicit bodies
+  std::vector<PlaneWall> walls;             ///< plane walls, normals of unit length
+  RecordConfig record;                      ///< trajectory recording
+  double initial_overlap_tolerance = 0.01;  ///< largest overlap allowed at the start, fraction of the smaller element radius (-)
+
+  friend bool operator==(const JobConfig&, const JobConfig&);
+};
+
+/// One problem with a job: the path of the field (`bodies[3].velocity`, "" for the file as a whole) and why.
+struct ConfigError {
+  std::string field;
+  std::string message;
+  friend bool operator==(const ConfigError&, const ConfigError&) = default;
+};
+
+/// The result of reading a job: the config is meaningful only when `errors` is empty.
+struct JobParse {
+  JobConfig config;
+  std::vector<ConfigError> errors;
+  bool ok() const { return errors.empty(); }
+};
+
+/// Read a job from JSON: unknown fields, wrong types and non-finite numbers are errors, then the values are
+/// checked with validateJobConfig. Orientations and normals are normalised.
+[[nodiscard]] JobParse parseJobConfig(const nlohmann::json& job);
+
+/// As parseJobConfig, from the text of a JSON file; a syntax error is reported with its line and column.
+[[nodiscard]] JobParse parseJobConfigText(std::string_view text);
+
+/// As parseJobConfigText, from a file.
+[[nodiscard]] JobParse loadJobConfig(const std::filesystem::path& path);
+
+/// Check the values of a typed job (ranges, required fields). Field paths as in the JSON.
+[[nodiscard]] std::vector<ConfigError> validateJobConfig(const JobConfig& job);
+
+/// The job with every default written out, and "version"; reading it back gives the same JobConfig.
+[[nodiscard]] nlohmann::json toJson(const JobConfig& job);
+
+/// toJson(job) as text for people: indented, with short arrays of numbers (vectors) kept on one line.
+[[nodiscard]] std::string toJsonText(const JobConfig& job);
+
+/// Shape of a body in the job's JSON form; equal specs give equal JSON, so it also serves as a cache key.
+[[nodiscard]] nlohmann::json toJson(const ShapeSpec& shape);
+
+/// The default element sphere radius of a cube or cuboid: a/6 of its shortest edge (m).
+[[nodiscard]] double defaultSphereRadius(const ShapeSpec& shape);
+
+/// "union" or "solid".
+[[nodiscard]] std::string_view massModelName(MassModel model);
+
+/// Version of cubepack, as written to job.json.
+[[nodiscard]] std::string_view cubepackVersion();
+
+/// "field: message", or just the message when the field is "".
+[[nodiscard]] std::string toString(const ConfigError& error);
+
+}  // namespace cubepack

@@ -1,0 +1,681 @@
+#include "cubepack/io/job_config.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <initializer_list>
+#include <limits>
+#include <sstream>
+
+namespace cubepack {
+namespace {
+
+using nlohmann::json;
+
+std::string at(const std::string& path, std::string_view key) {
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+std::string at(const std::string& path, std::size_t index) { return path + "[" + std::to_string(index) + "]"; }
+
+/// Reads JSON values into typed ones, collecting an error with the field's path for each that does not fit.
+/// Each getter returns nothing when the value is absent or wrong (then it has reported why).
+class Reader {
+ public:
+  explicit Reader(std::vector<ConfigError>& errors) : errors_(errors) {}
+
+  void fail(std::string field, std::string message) { errors_.push_back({std::move(field), std::move(message)}); }
+
+  /// True when `j` is an object; each key not in `known` is reported as unknown.
+  bool object(const json& j, const std::string& path, std::initializer_list<std::string_view> known) {
+    if (!j.is_object()) {
+      fail(path, "expected an object");
+      return false;
+    }
+    for (const auto& item : j.items()) {
+      if (std::find(known.begin(), known.end(), item.key()) == known.end()) fail(at(path, item.key()), "unknown field");
+    }
+    return true;
+  }
+
+  std::optional<double> number(const json& j, const std::string& path) {
+    if (!j.is_number()) {
+      fail(path, "expected a number");
+      return std::nullopt;
+    }
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) {
+      fail(path, "expected a finite number");
+      return std::nullopt;
+    }
+    return v;
+  }
+
+  std::optional<int> integer(const json& j, const std::string& path) {
+    if (j.is_number_integer()) {
+      // Signed and unsigned integers both land here; keep those that fit an int.
+      if (j.is_number_unsigned() ? j.get<std::uint64_t>() <= std::uint64_t(std::numeric_limits<int>::max())
+                                 : (j.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                                    j.get<std::int64_t>() <= std::numeric_limits<int>::max())) {
+        return static_cast<int>(j.get<std::int64_t>());
+      }
+    } else if (j.is_number_float()) {
+      // 1e3 is a float in JSON; accept it when it is a whole number.
+      const double v = j.get<double>();
+      if (std::isfinite(v) && v == std::floor(v) && std::abs(v) <= double(std::numeric_limits<int>::max())) {
+        return static_cast<int>(v);
+      }
+    }
+    fail(path, "expected an integer");
+    return std::nullopt;
+  }
+
+  std::optional<std::string> string(const json& j, const std::string& path) {
+    if (!j.is_string()) {
+      fail(path, "expected a string");
+      return std::nullopt;
+    }
+    return j.get<std::string>();
+  }
+
+  /// Exactly `n` finite numbers; `what` names them in the message ("3 finite numbers").
+  std::optional<std::vector<double>> numbers(const json& j, const std::string& path, std::size_t n,
+                                             const std::string& what) {
+    std::vector<double> out;
+    if (j.is_array() && j.size() == n) {
+      for (const auto& e : j) {
+        if (!e.is_number() || !std::isfinite(e.get<double>())) break;
+        out.push_back(e.get<double>());
+      }
+    }
+    if (out.size() != n) {
+      fail(path, "expected " + what);
+      return std::nullopt;
+    }
+    return out;
+  }
+
+  std::optional<Vec3> vec3(const json& j, const std::string& path) {
+    auto v = numbers(j, path, 3, "3 finite numbers");
+    if (!v) return std::nullopt;
+    return Vec3((*v)[0], (*v)[1], (*v)[2]);
+  }
+
+  /// A direction, normalised; the zero vector is an error.
+  std::optional<Vec3> direction(const json& j, const std::string& path) {
+    auto v = vec3(j, path);
+    if (!v) return std::nullopt;
+    const double n = v->norm();
+    if (n == 0) {
+      fail(path, "zero vector cannot be normalised");
+      return std::nullopt;
+    }
+    // Leave an already unit vector untouched, so that writing and reading a job changes no bit.
+    if (std::abs(n - 1) > 4 * std::numeric_limits<double>::epsilon()) *v /= n;
+    return v;
+  }
+
+  /// A rotation [w, x, y, z], normalised; the zero quaternion is an error.
+  std::optional<Quat> rotation(const json& j, const std::string& path) {
+    auto v = numbers(j, path, 4, "4 finite numbers [w, x, y, z]");
+    if (!v) return std::nullopt;
+    Quat q((*v)[0], (*v)[1], (*v)[2], (*v)[3]);
+    const double n = q.norm();
+    if (n == 0) {
+      fail(path, "zero quaternion cannot be normalised");
+      return std::nullopt;
+    }
+    if (std::abs(n - 1) > 4 * std::numeric_limits<double>::epsilon()) q.coeffs() /= n;
+    return q;
+  }
+
+  // The same getters for an optional member `key` of `object` at `path`: nothing when it is absent.
+  template <class Getter>
+  auto member(const json& object, std::string_view key, const std::string& path, Getter get)
+      -> decltype((this->*get)(object, path)) {
+    const auto it = object.find(key);
+    if (it == object.end()) return std::nullopt;
+    return (this->*get)(*it, at(path, key));
+  }
+
+ private:
+  std::vector<ConfigError>& errors_;
+};
+
+// ---- sections: one reader per part of a job ----
+
+void readMaterial(Reader& r, const json& j, const std::string& path, Material& m) {
+  if (!r.object(j, path,
+                {"density", "youngs_modulus", "poisson_ratio", "sliding_friction", "rolling_friction", "restitution",
+                 "damping_normal", "damping_tangential"})) {
+    return;
+  }
+  if (auto v = r.member(j, "density", path, &Reader::number)) m.density = *v;
+  if (auto v = r.member(j, "youngs_modulus", path, &Reader::number)) m.youngs_modulus = *v;
+  if (auto v = r.member(j, "poisson_ratio", path, &Reader::number)) m.poisson_ratio = *v;
+  if (auto v = r.member(j, "sliding_friction", path, &Reader::number)) m.sliding_friction = *v;
+  if (auto v = r.member(j, "rolling_friction", path, &Reader::number)) m.rolling_friction = *v;
+  if (auto v = r.member(j, "damping_normal", path, &Reader::number)) m.damping_normal = *v;
+  if (auto v = r.member(j, "damping_tangential", path, &Reader::number)) m.damping_tangential = *v;
+  if (j.contains("restitution") && j.contains("damping_normal")) {
+    r.fail(at(path, "restitution"), "cannot be given together with damping_normal");
+  } else if (auto v = r.member(j, "restitution", path, &Reader::number)) {
+    m.restitution = *v;
+  }
+}
+
+ShapeSpec::Type readShapeType(Reader& r, const json& j, const std::string& path, bool& ok) {
+  ok = false;
+  const auto it = j.find("type");
+  if (it == j.end()) {
+    r.fail(at(path, "type"), "required");
+    return ShapeSpec::Type::Cube;
+  }
+  const auto name = r.string(*it, at(path, "type"));
+  if (!name) return ShapeSpec::Type::Cube;
+  ok = true;
+  if (*name == "sphere") return ShapeSpec::Type::Sphere;
+  if (*name == "cube") return ShapeSpec::Type::Cube;
+  if (*name == "cuboid") return ShapeSpec::Type::Cuboid;
+  if (*name == "spheres") return ShapeSpec::Type::Spheres;
+  ok = false;
+  r.fail(at(path, "type"), R"(expected one of "sphere", "cube", "cuboid", "spheres")");
+  return ShapeSpec::Type::Cube;
+}
+
+void readShape(Reader& r, const json& j, const std::string& path, ShapeSpec& s) {
+  if (!j.is_object()) {
+    r.fail(path, "expected an object");
+    return;
+  }
+  bool ok = false;
+  s.type = readShapeType(r, j, path, ok);
+  if (!ok) {
+    // Without a type the other keys cannot be judged.
+    return;
+  }
+  switch (s.type) {
+    case ShapeSpec::Type::Sphere:
+      r.object(j, path, {"type", "radius"});
+      if (auto v = r.member(j, "radius", path, &Reader::number)) s.radius = *v;
+      else if (!j.contains("radius")) r.fail(at(path, "radius"), "required");
+      return;
+    case ShapeSpec::Type::Cube:
+      r.object(j, path, {"type", "side", "spheres_per_edge", "sphere_radius"});
+      if (auto v = r.member(j, "side", path, &Reader::number)) s.sides = Vec3::Constant(*v);
+      else if (!j.contains("side")) r.fail(at(path, "side"), "required");
+      break;
+    case ShapeSpec::Type::Cuboid:
+      r.object(j, path, {"type", "sides", "spheres_per_edge", "sphere_radius"});
+      if (auto v = r.member(j, "sides", path, &Reader::vec3)) s.sides = *v;
+      else if (!j.contains("sides")) r.fail(at(path, "sides"), "required");
+      break;
+    case ShapeSpec::Type::Spheres: {
+      r.object(j, path, {"type", "spheres"});
+      const auto it = j.find("spheres");
+      if (it == j.end()) {
+        r.fail(at(path, "spheres"), "required");
+      } else if (!it->is_array()) {
+        r.fail(at(path, "spheres"), "expected an array of [x, y, z, r]");
+      } else {
+        for (std::size_t i = 0; i < it->size(); ++i) {
+          const auto p = at(at(path, "spheres"), i);
+          if (auto v = r.numbers((*it)[i], p, 4, "4 finite numbers [x, y, z, r]")) {
+            s.centres.emplace_back((*v)[0], (*v)[1], (*v)[2]);
+            s.radii.push_back((*v)[3]);
+          }
+        }
+      }
+      return;
+    }
+  }
+  // Cube and cuboid.
+  if (auto v = r.member(j, "spheres_per_edge", path, &Reader::integer)) s.spheres_per_edge = *v;
+  if (auto v = r.member(j, "sphere_radius", path, &Reader::number)) s.sphere_radius = *v;
+  else if (!j.contains("sphere_radius")) s.sphere_radius = defaultSphereRadius(s);
+}
+
+void readBody(Reader& r, const json& j, const std::string& path, BodyConfig& b) {
+  if (!r.object(j, path, {"shape", "position", "orientation", "velocity", "angular_velocity"})) return;
+  if (j.contains("shape")) readShape(r, j["shape"], at(path, "shape"), b.shape);
+  else r.fail(at(path, "shape"), "required");
+  if (auto v = r.member(j, "position", path, &Reader::vec3)) b.position = *v;
+  else if (!j.contains("position")) r.fail(at(path, "position"), "required");
+  if (auto v = r.member(j, "orientation", path, &Reader::rotation)) b.orientation = *v;
+  if (auto v = r.member(j, "velocity", path, &Reader::vec3)) b.velocity = *v;
+  if (auto v = r.member(j, "angular_velocity", path, &Reader::vec3)) b.angular_velocity = *v;
+}
+
+void readMotion(Reader& r, const json& j, const std::string& path, SinusoidalMotion& m) {
+  if (!r.object(j, path, {"axis", "amplitude", "frequency", "phase"})) return;
+  if (auto v = r.member(j, "axis", path, &Reader::direction)) m.axis = *v;
+  if (auto v = r.member(j, "amplitude", path, &Reader::number)) m.amplitude = *v;
+  if (auto v = r.member(j, "frequency", path, &Reader::number)) m.frequency = *v;
+  if (auto v = r.member(j, "phase", path, &Reader::number)) m.phase = *v;
+}
+
+void readWall(Reader& r, const json& j, const std::string& path, PlaneWall& w) {
+  if (!r.object(j, path, {"type", "point", "normal", "motion"})) return;
+  if (auto type = r.member(j, "type", path, &Reader::string); type && *type != "plane") {
+    r.fail(at(path, "type"), R"(expected "plane")");
+  }
+  if (auto v = r.member(j, "point", path, &Reader::vec3)) w.point = *v;
+  if (auto v = r.member(j, "normal", path, &Reader::direction)) w.normal = *v;
+  if (j.contains("motion")) readMotion(r, j["motion"], at(path, "motion"), w.motion);
+}
+
+/// A list of items, each read by `read`; a failed item still takes its place so indices stay those of the file.
+template <class Item, class ReadItem>
+void readList(Reader& r, const json& j, const std::string& path, std::vector<Item>& out, ReadItem read) {
+  if (!j.is_array()) {
+    r.fail(path, "expected an array");
+    return;
+  }
+  out.clear();
+  for (std::size_t i = 0; i < j.size(); ++i) read(r, j[i], at(path, i), out.emplace_back());
+}
+
+void readRecord(Reader& r, const json& j, const std::string& path, RecordConfig& rec) {
+  if (!r.object(j, path, {"every_steps"})) return;
+  if (auto v = r.member(j, "every_steps", path, &Reader::integer)) rec.every_steps = *v;
+}
+
+/// One top-level key of a job and its reader.
+struct Section {
+  std::string_view key;
+  void (*read)(Reader&, const json&, const std::string& path, JobConfig&);
+};
+
+constexpr Section kSections[] = {
+    {"version", [](Reader& r, const json& j, const std::string& p, JobConfig&) { (void)r.string(j, p); }},
+    {"name", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
+       if (auto v = r.string(j, p)) c.name = *v;
+     }},
+    {"seed", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
+       if (auto v = r.integer(j, p)) c.seed = *v;
+     }},
+    {"material", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readMaterial(r, j, p, c.material); }},
+    {"wall_material",
+     [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readMaterial(r, j, p, c.wall_material); }},
+    {"mass_model", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
+       const auto v = r.string(j, p);
+       if (!v) return;
+       if (*v == "union") c.mass_model = MassModel::Union;
+       else if (*v == "solid") c.mass_model = MassModel::Solid;
+       else r.fail(p, R"(expected "union" or "solid")");
+     }},
+    {"gravity", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
+       if (auto v = r.vec3(j, p)) c.gravity = *v;
+     }},
+    {"time_step", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
+       if (j.is_string() && j.get<std::string>() == "auto") c.time_step.reset();
+       else if (j.is_number()) c.time_step = r.number(j, p);
+       else r.fail(p, R"(expected "auto" or a number of seconds)");
+     }},
+    {"duration", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { c.duration = r.number(j, p); }},
+    {"threads", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
+       if (auto v = r.integer(j, p)) c.threads = *v;
+     }},
+    {"bodies", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readList(r, j, p, c.bodies, readBody); }},
+    {"walls", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readList(r, j, p, c.walls, readWall); }},
+    {"record", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readRecord(r, j, p, c.record); }},
+    {"initial_overlap_tolerance", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
+       if (auto v = r.number(j, p)) c.initial_overlap_tolerance = *v;
+     }},
+};
+
+/// True when `inner` is `outer` or lies inside it (`bodies[0].shape` is inside `bodies[0]` and `bodies`).
+bool within(const std::string& inner, const std::string& outer) {
+  if (outer.empty()) return true;
+  if (inner.compare(0, outer.size(), outer) != 0) return false;
+  return inner.size() == outer.size() || inner[outer.size()] == '.' || inner[outer.size()] == '[';
+}
+
+// ---- validation of values ----
+
+class Checker {
+ public:
+  explicit Checker(std::vector<ConfigError>& errors) : errors_(errors) {}
+  void require(bool ok, std::string field, std::string message) {
+    if (!ok) errors_.push_back({std::move(field), std::move(message)});
+  }
+
+ private:
+  std::vector<ConfigError>& errors_;
+};
+
+void checkMaterial(Checker& c, const Material& m, const std::string& path) {
+  c.require(m.density > 0, at(path, "density"), "must be > 0");
+  c.require(m.youngs_modulus > 0, at(path, "youngs_modulus"), "must be > 0");
+  c.require(m.poisson_ratio > -1 && m.poisson_ratio < 0.5, at(path, "poisson_ratio"), "must lie in (-1, 0.5)");
+  c.require(m.sliding_friction >= 0, at(path, "sliding_friction"), "must be >= 0");
+  c.require(m.rolling_friction >= 0, at(path, "rolling_friction"), "must be >= 0");
+  c.require(m.damping_normal >= 0, at(path, "damping_normal"), "must be >= 0");
+  c.require(m.damping_tangential >= 0, at(path, "damping_tangential"), "must be >= 0");
+  if (m.restitution) {
+    c.require(*m.restitution > 0 && *m.restitution <= 1, at(path, "restitution"), "must lie in (0, 1]");
+  }
+}
+
+void checkShape(Checker& c, const ShapeSpec& s, const std::string& path) {
+  switch (s.type) {
+    case ShapeSpec::Type::Sphere:
+      c.require(s.radius > 0, at(path, "radius"), "must be > 0");
+      return;
+    case ShapeSpec::Type::Spheres:
+      c.require(!s.centres.empty(), at(path, "spheres"), "at least one sphere is required");
+      c.require(s.centres.size() == s.radii.size(), at(path, "spheres"), "as many radii as centres are required");
+      for (std::size_t i = 0; i < s.radii.size(); ++i) {
+        c.require(s.radii[i] > 0, at(at(path, "spheres"), i), "radius must be > 0");
+      }
+      return;
+    case ShapeSpec::Type::Cube:
+    case ShapeSpec::Type::Cuboid: {
+      const bool cube = s.type == ShapeSpec::Type::Cube;
+      const double a = s.sides.minCoeff();
+      c.require(a > 0, at(path, cube ? "side" : "sides"), cube ? "must be > 0" : "every side must be > 0");
+      c.require(s.spheres_per_edge >= 2 && s.spheres_per_edge <= 20, at(path, "spheres_per_edge"),
+                "must lie in [2, 20]");
+      if (a > 0) {
+        c.require(s.sphere_radius > 0 && s.sphere_radius <= a / 2, at(path, "sphere_radius"),
+                  cube ? "must satisfy 0 < r <= side/2" : "must satisfy 0 < r <= (shortest side)/2");
+      }
+      return;
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<ConfigError> validateJobConfig(const JobConfig& job) {
+  std::vector<ConfigError> errors;
+  Checker c(errors);
+  checkMaterial(c, job.material, "material");
+  checkMaterial(c, job.wall_material, "wall_material");
+  c.require(job.gravity.allFinite(), "gravity", "expected 3 finite numbers");
+  if (job.time_step) c.require(*job.time_step > 0, "time_step", R"(must be > 0 or "auto")");
+  if (job.duration) c.require(*job.duration > 0, "duration", "must be > 0");
+  else if (!job.bodies.empty()) c.require(false, "duration", "required when bodies are given");
+  c.require(job.threads >= 0, "threads", "must be >= 0 (0: all cores)");
+  c.require(job.record.every_steps >= 1, "record.every_steps", "must be >= 1");
+  c.require(job.initial_overlap_tolerance >= 0, "initial_overlap_tolerance", "must be >= 0");
+  c.require(!job.bodies.empty(), "bodies",
+            "at least one body is required (jobs without explicit bodies are not supported yet)");
+  for (std::size_t i = 0; i < job.bodies.size(); ++i) {
+    const auto& b = job.bodies[i];
+    const auto path = at("bodies", i);
+    checkShape(c, b.shape, at(path, "shape"));
+    c.require(job.mass_model != MassModel::Solid || b.shape.type != ShapeSpec::Type::Spheres, at(path, "shape.type"),
+              R"(a list of spheres has no solid form: use "mass_model": "union")");
+    c.require(b.position.allFinite(), at(path, "position"), "expected 3 finite numbers");
+    c.require(b.velocity.allFinite(), at(path, "velocity"), "expected 3 finite numbers");
+    c.require(b.angular_velocity.allFinite(), at(path, "angular_velocity"), "expected 3 finite numbers");
+    c.require(b.orientation.coeffs().allFinite() && std::abs(b.orientation.norm() - 1) < 1e-12,
+              at(path, "orientation"), "expected a unit quaternion [w, x, y, z]");
+  }
+  for (std::size_t i = 0; i < job.walls.size(); ++i) {
+    const auto& w = job.walls[i];
+    const auto path = at("walls", i);
+    c.require(w.point.allFinite(), at(path, "point"), "expected 3 finite numbers");
+    c.require(w.normal.allFinite() && std::abs(w.normal.norm() - 1) < 1e-12, at(path, "normal"),
+              "expected a unit vector");
+    const auto mpath = at(path, "motion");
+    c.require(w.motion.axis.allFinite() && std::abs(w.motion.axis.norm() - 1) < 1e-12, at(mpath, "axis"),
+              "expected a unit vector");
+    c.require(w.motion.amplitude >= 0, at(mpath, "amplitude"), "must be >= 0");
+    c.require(w.motion.frequency >= 0, at(mpath, "frequency"), "must be >= 0");
+    c.require(std::isfinite(w.motion.phase), at(mpath, "phase"), "expected a finite number");
+  }
+  return errors;
+}
+
+JobParse parseJobConfig(const json& job) {
+  JobParse result;
+  Reader r(result.errors);
+  if (!job.is_object()) {
+    r.fail("", "expected a JSON object");
+    return result;
+  }
+  for (const auto& item : job.items()) {
+    const auto* section = std::find_if(std::begin(kSections), std::end(kSections),
+                                       [&](const Section& s) { return s.key == item.key(); });
+    if (section == std::end(kSections)) r.fail(item.key(), "unknown field");
+    else section->read(r, item.value(), item.key(), result.config);
+  }
+  // Range checks on what was read; a field that could not be read has its error already, so checks on it
+  // (or on what lies inside it) would only repeat that.
+  const auto read_errors = result.errors;
+  for (auto& e : validateJobConfig(result.config)) {
+    const bool covered = std::any_of(read_errors.begin(), read_errors.end(), [&](const ConfigError& r) {
+      return within(e.field, r.field) || within(r.field, e.field);
+    });
+    if (!covered) result.errors.push_back(std::move(e));
+  }
+  return result;
+}
+
+namespace {
+
+/// Line and column (both from 1) of the byte at `offset` (from 0) of `text`.
+std::string lineColumn(std::string_view text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  const auto before = text.substr(0, offset);
+  const auto line = 1 + std::count(before.begin(), before.end(), '\n');
+  const auto last_newline = before.rfind('\n');
+  const auto column = last_newline == std::string_view::npos ? offset + 1 : offset - last_newline;
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+/// The part of a nlohmann message after its "[json.exception...] ... at line L, column C: " prefix.
+std::string reason(const std::string& what) {
+  auto pos = what.find("column ");
+  pos = what.find(": ", pos == std::string::npos ? 0 : pos);
+  return pos == std::string::npos ? what : what.substr(pos + 2);
+}
+
+}  // namespace
+
+JobParse parseJobConfigText(std::string_view text) {
+  try {
+    return parseJobConfig(json::parse(text));
+  } catch (const json::parse_error& e) {
+    // e.byte counts from 1 and points at the last character read.
+    const auto offset = e.byte == 0 ? 0 : e.byte - 1;
+    return {{}, {{"", lineColumn(text, offset) + ": " + reason(e.what())}}};
+  } catch (const json::out_of_range& e) {
+    // A number too large for a double (1e999): nlohmann names the token but not where it is.
+    const std::string what = e.what();
+    const auto open = what.find('\'');
+    const auto close = what.rfind('\'');
+    std::string where;
+    if (open != std::string::npos && close > open) {
+      const auto token = what.substr(open + 1, close - open - 1);
+      if (const auto pos = text.find(token); pos != std::string_view::npos) where = lineColumn(text, pos) + ": ";
+      return {{}, {{"", where + "number " + token + " is not a finite double"}}};
+    }
+    return {{}, {{"", what}}};
+  } catch (const json::exception& e) {
+    return {{}, {{"", e.what()}}};
+  }
+}
+
+JobParse loadJobConfig(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {{}, {{"", "cannot read the job file " + path.string()}}};
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseJobConfigText(text.str());
+}
+
+// ---- writing ----
+
+namespace {
+
+json toJson(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json toJson(const Material& m) {
+  json j = {{"density", m.density},
+            {"youngs_modulus", m.youngs_modulus},
+            {"poisson_ratio", m.poisson_ratio},
+            {"sliding_friction", m.sliding_friction},
+            {"rolling_friction", m.rolling_friction},
+            {"damping_tangential", m.damping_tangential}};
+  // Restitution and damping_normal are two ways of giving one thing: write the one in use.
+  if (m.restitution) j["restitution"] = *m.restitution;
+  else j["damping_normal"] = m.damping_normal;
+  return j;
+}
+
+bool sameMaterial(const Material& a, const Material& b) {
+  return a.density == b.density && a.youngs_modulus == b.youngs_modulus && a.poisson_ratio == b.poisson_ratio &&
+         a.sliding_friction == b.sliding_friction && a.rolling_friction == b.rolling_friction &&
+         a.damping_normal == b.damping_normal && a.damping_tangential == b.damping_tangential &&
+         a.restitution == b.restitution;
+}
+
+bool sameShape(const ShapeSpec& a, const ShapeSpec& b) {
+  return a.type == b.type && a.radius == b.radius && a.sides == b.sides && a.spheres_per_edge == b.spheres_per_edge &&
+         a.sphere_radius == b.sphere_radius && a.centres == b.centres && a.radii == b.radii;
+}
+
+bool sameWall(const PlaneWall& a, const PlaneWall& b) {
+  return a.point == b.point && a.normal == b.normal && a.motion.axis == b.motion.axis &&
+         a.motion.amplitude == b.motion.amplitude && a.motion.frequency == b.motion.frequency &&
+         a.motion.phase == b.motion.phase;
+}
+
+bool sameBody(const BodyConfig& a, const BodyConfig& b) {
+  return sameShape(a.shape, b.shape) && a.position == b.position && a.orientation.coeffs() == b.orientation.coeffs() &&
+         a.velocity == b.velocity && a.angular_velocity == b.angular_velocity;
+}
+
+}  // namespace
+
+json toJson(const ShapeSpec& s) {
+  switch (s.type) {
+    case ShapeSpec::Type::Sphere:
+      return {{"type", "sphere"}, {"radius", s.radius}};
+    case ShapeSpec::Type::Cube:
+      return {{"type", "cube"},
+              {"side", s.sides.x()},
+              {"spheres_per_edge", s.spheres_per_edge},
+              {"sphere_radius", s.sphere_radius}};
+    case ShapeSpec::Type::Cuboid:
+      return {{"type", "cuboid"},
+              {"sides", toJson(s.sides)},
+              {"spheres_per_edge", s.spheres_per_edge},
+              {"sphere_radius", s.sphere_radius}};
+    case ShapeSpec::Type::Spheres: {
+      json spheres = json::array();
+      for (std::size_t i = 0; i < s.centres.size() && i < s.radii.size(); ++i) {
+        spheres.push_back({s.centres[i].x(), s.centres[i].y(), s.centres[i].z(), s.radii[i]});
+      }
+      return {{"type", "spheres"}, {"spheres", spheres}};
+    }
+  }
+  return {};
+}
+
+json toJson(const JobConfig& job) {
+  json bodies = json::array();
+  for (const auto& b : job.bodies) {
+    const auto& q = b.orientation;
+    bodies.push_back({{"shape", toJson(b.shape)},
+                      {"position", toJson(b.position)},
+                      {"orientation", {q.w(), q.x(), q.y(), q.z()}},
+                      {"velocity", toJson(b.velocity)},
+                      {"angular_velocity", toJson(b.angular_velocity)}});
+  }
+  json walls = json::array();
+  for (const auto& w : job.walls) {
+    walls.push_back({{"type", "plane"},
+                     {"point", toJson(w.point)},
+                     {"normal", toJson(w.normal)},
+                     {"motion",
+                      {{"axis", toJson(w.motion.axis)},
+                       {"amplitude", w.motion.amplitude},
+                       {"frequency", w.motion.frequency},
+                       {"phase", w.motion.phase}}}});
+  }
+  json j = {{"version", cubepackVersion()},
+            {"name", job.name},
+            {"seed", job.seed},
+            {"material", toJson(job.material)},
+            {"wall_material", toJson(job.wall_material)},
+            {"mass_model", massModelName(job.mass_model)},
+            {"gravity", toJson(job.gravity)},
+            {"threads", job.threads},
+            {"bodies", bodies},
+            {"walls", walls},
+            {"record", {{"every_steps", job.record.every_steps}}},
+            {"initial_overlap_tolerance", job.initial_overlap_tolerance}};
+  if (job.time_step) j["time_step"] = *job.time_step;
+  else j["time_step"] = "auto";
+  if (job.duration) j["duration"] = *job.duration;
+  return j;
+}
+
+namespace {
+
+/// Like json::dump(2), except that an array of numbers is written on one line.
+void writeIndented(const json& j, int depth, std::string& out) {
+  const std::string pad(2 * (depth + 1), ' ');
+  const std::string close_pad(2 * depth, ' ');
+  if (j.is_object() && !j.empty()) {
+    out += "{\n";
+    bool first = true;
+    for (const auto& item : j.items()) {
+      if (!first) out += ",\n";
+      first = false;
+      out += pad + json(item.key()).dump() + ": ";
+      writeIndented(item.value(), depth + 1, out);
+    }
+    out += "\n" + close_pad + "}";
+  } else if (j.is_array() && !j.empty()) {
+    const bool flat = std::all_of(j.begin(), j.end(), [](const json& e) { return e.is_number(); });
+    if (flat) {
+      out += "[";
+      for (std::size_t i = 0; i < j.size(); ++i) out += (i ? ", " : "") + j[i].dump();
+      out += "]";
+      return;
+    }
+    out += "[\n";
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      if (i) out += ",\n";
+      out += pad;
+      writeIndented(j[i], depth + 1, out);
+    }
+    out += "\n" + close_pad + "]";
+  } else {
+    out += j.dump();
+  }
+}
+
+}  // namespace
+
+std::string toJsonText(const JobConfig& job) {
+  std::string out;
+  writeIndented(toJson(job), 0, out);
+  return out + "\n";
+}
+
+bool operator==(const JobConfig& a, const JobConfig& b) {
+  return a.name == b.name && a.seed == b.seed && sameMaterial(a.material, b.material) &&
+         sameMaterial(a.wall_material, b.wall_material) && a.mass_model == b.mass_model && a.gravity == b.gravity &&
+         a.time_step == b.time_step && a.duration == b.duration && a.threads == b.threads &&
+         std::equal(a.bodies.begin(), a.bodies.end(), b.bodies.begin(), b.bodies.end(), sameBody) &&
+         std::equal(a.walls.begin(), a.walls.end(), b.walls.begin(), b.walls.end(), sameWall) &&
+         a.record.every_steps == b.record.every_steps && a.initial_overlap_tolerance == b.initial_overlap_tolerance;
+}
+
+double defaultSphereRadius(const ShapeSpec& shape) { return shape.sides.minCoeff() / 6; }
+
+std::string_view massModelName(MassModel model) { return model == MassModel::Solid ? "solid" : "union"; }
+
+std::string_view cubepackVersion() { return CUBEPACK_VERSION; }
+
+std::string toString(const ConfigError& error) {
+  return error.field.empty() ? error.message : error.field + ": " + error.message;
+}
+
+}  // namespace cubepack

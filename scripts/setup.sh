@@ -1,0 +1,38 @@
+#!/bin/bash
+# Install the Debian packages cubepack needs to build and test. Idempotent: a no-op when all are present.
+set -euo pipefail
+
+# One package a line; add new dependencies here.
+packages=(
+  build-essential
+  cmake
+  libeigen3-dev
+  libcli11-dev
+  nlohmann-json3-dev
+  libgtest-dev
+  libhdf5-dev
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  status=$(dpkg-query -W -f='${db:Status-Status}' "$package" 2>/dev/null || true)
+  if [[ "$status" != "installed" ]]; then
+    missing+=("$package")
+  fi
+done
+
+if [[ ${#missing[@]} -eq 0 ]]; then
+  exit 0
+fi
+
+echo "setup: installing ${missing[*]}" >&2
+if [[ $(id -u) -eq 0 ]]; then
+  as_root=()
+elif command -v sudo >/dev/null; then
+  as_root=(sudo)
+else
+  echo "setup: missing packages ${missing[*]}, and neither root nor sudo is available to install them" >&2
+  exit 1
+fi
+"${as_root[@]}" apt-get update
+"${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"

@@ -1,0 +1,30 @@
+#pragma once
+// The subcommands of the cubepack executable, callable from tests. Each returns the process exit code.
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+
+#include "cubepack/app/progress_meter.hpp"
+
+namespace cubepack {
+
+/// Exit codes of the executable (ARCHITECTURE.md, "The executable").
+enum ExitCode : int { kExitOk = 0, kExitFailure = 1, kExitBadInput = 2 };
+
+struct RunOptions {
+  std::filesystem::path job;                ///< the job file
+  std::optional<std::filesystem::path> out; ///< output folder; default runs/<name>-<YYYYmmdd-HHMMSS>/
+  std::optional<int> threads;               ///< overrides the job's "threads"
+  ProgressMeter::Style progress = ProgressMeter::Style::Silent;
+};
+
+/// `cubepack run`: messages on `out`, errors (`field: message`, one per line) and progress on `err`.
+int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err, std::FILE* progress_out = stderr);
+
+/// `cubepack validate`: the filled-in job as JSON on `out`, or the errors on `err`.
+int validateCommand(const std::filesystem::path& job, std::ostream& out, std::ostream& err);
+
+/// The default output folder of a job named `name`, started now: runs/<name>-<YYYYmmdd-HHMMSS>.
+[[nodiscard]] std::filesystem::path defaultOutputFolder(const std::string& name);
+
+}  // namespace cubepack
