@@ -24,7 +24,16 @@ class Reader {
  public:
   explicit Reader(std::vector<ConfigError>& errors) : errors_(errors) {}
 
-  void fail(std::string field, std::string message) { errors_.push_back({std::move(field), std::move(message)}); }
+  void fail(std::string field, std::string message) {
+    unread_.push_back(field);
+    errors_.push_back({std::move(field), std::move(message)});
+  }
+
+  /// Mark a part of the job as not read (its error reported under another path), so its values go unchecked.
+  void skip(std::string path) { unread_.push_back(std::move(path)); }
+
+  /// Paths whose values could not be read.
+  const std::vector<std::string>& unread() const { return unread_; }
 
   /// True when `j` is an object; each key not in `known` is reported as unknown.
   bool object(const json& j, const std::string& path, std::initializer_list<std::string_view> known) {
@@ -140,6 +149,7 @@ class Reader {
 
  private:
   std::vector<ConfigError>& errors_;
+  std::vector<std::string> unread_;
 };
 
 // ---- sections: one reader per part of a job ----
@@ -192,6 +202,7 @@ void readShape(Reader& r, const json& j, const std::string& path, ShapeSpec& s) 
   s.type = readShapeType(r, j, path, ok);
   if (!ok) {
     // Without a type the other keys cannot be judged.
+    r.skip(path);
     return;
   }
   switch (s.type) {
@@ -444,10 +455,9 @@ JobParse parseJobConfig(const json& job) {
   }
   // Range checks on what was read; a field that could not be read has its error already, so checks on it
   // (or on what lies inside it) would only repeat that.
-  const auto read_errors = result.errors;
   for (auto& e : validateJobConfig(result.config)) {
-    const bool covered = std::any_of(read_errors.begin(), read_errors.end(), [&](const ConfigError& r) {
-      return within(e.field, r.field) || within(r.field, e.field);
+    const bool covered = std::any_of(r.unread().begin(), r.unread().end(), [&](const std::string& path) {
+      return within(e.field, path) || within(path, e.field);
     });
     if (!covered) result.errors.push_back(std::move(e));
   }
