@@ -11,6 +11,7 @@ add_library(cubepack_engine
   src/sphere_positions.cpp
   src/contact_list.cpp
   src/contact_forces.cpp
+  src/random_insertion.cpp
 )
 target_include_directories(cubepack_engine PUBLIC include PRIVATE src)
 target_link_libraries(cubepack_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

@@ -98,11 +98,7 @@ void buildIncidence(Simulation::State& s) {
 
 bool listsNeedRebuild(const Simulation::State& s) {
   if (!s.list_current) return true;
-  const int n = s.sphereCount();
-  double moved2 = 0;
-#pragma omp parallel for num_threads(s.threads) schedule(static) reduction(max : moved2)
-  for (int i = 0; i < n; ++i) moved2 = std::max(moved2, (s.s_pos[i] - s.s_pos_at_build[i]).squaredNorm());
-  const double moved = std::sqrt(moved2);
+  const double moved = s.max_moved;
   double wall_moved = 0;
   for (std::size_t k = 0; k < s.walls.size(); ++k)
     wall_moved = std::max(wall_moved, std::abs(wallNormalOffset(s, int(k), s.time) - s.wall_offset_at_build[k]));
@@ -128,6 +124,7 @@ void rebuildContactLists(Simulation::State& s) {
   buildIncidence(s);
 
   s.s_pos_at_build = s.s_pos;
+  s.max_moved = 0;
   s.wall_offset_at_build.resize(s.walls.size());
   for (std::size_t k = 0; k < s.walls.size(); ++k) s.wall_offset_at_build[k] = wallNormalOffset(s, int(k), s.time);
   s.list_current = true;

@@ -21,8 +21,8 @@ double restitutionFromDamping(double c_n) {
   if (c_n == 0) return 1.0;
   const double alpha = 3.0 * c_n;
   // RK4 on the scaled equation from first touch (x = 0, v = 1). The undamped contact lasts 3.2 time units;
-  // 1e-4 per step resolves the force and the crossing to better than 1e-6.
-  const double h = 1e-4;
+  // 2e-4 per step resolves the force and the crossing to better than 1e-6.
+  const double h = 2e-4;
   double x = 0, v = 1;
   for (int i = 0; i < 1000000; ++i) {
     auto f = [&](double xx, double vv) { return scaledForce(xx, vv, alpha); };

@@ -49,6 +49,13 @@ void drift(Simulation::State& s, double dt) {
     Vec3& L = s.L_body[b];
     Quat& q = s.q[b];
     const Vec3& inv_I = s.inv_inertia[b];
+    if (s.isotropic[b]) {
+      // Equal moments (cubes, spheres): the free rotor turns rigidly about the constant omega.
+      const Vec3 omega = L * inv_I.x();
+      const double angle = omega.norm() * dt;
+      if (angle > 0) q = (q * Quat(Eigen::AngleAxisd(angle, omega.normalized()))).normalized();
+      continue;
+    }
     rotateAboutAxis(0, 0.5 * dt, inv_I, L, q);
     rotateAboutAxis(1, 0.5 * dt, inv_I, L, q);
     rotateAboutAxis(2, dt, inv_I, L, q);

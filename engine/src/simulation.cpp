@@ -36,6 +36,7 @@ int Simulation::addBody(const BodyInit& body) {
   s.shape.push_back(body.shape);
   s.inv_mass.push_back(1.0 / t.mass);
   s.inv_inertia.push_back(t.inertia.cwiseInverse());
+  s.isotropic.push_back(t.inertia.maxCoeff() - t.inertia.minCoeff() <= 1e-12 * t.inertia.maxCoeff());
   s.x.push_back(body.position);
   s.v.push_back(body.velocity);
   s.q.push_back(Quat::Identity());

@@ -34,6 +34,7 @@ struct Simulation::State {
   std::vector<int> shape;
   std::vector<double> inv_mass;
   std::vector<Vec3> inv_inertia;   ///< 1 / principal moments (1/(kg m^2))
+  std::vector<char> isotropic;     ///< all three principal moments equal
   std::vector<Vec3> x, v;          ///< centre of mass, velocity
   std::vector<Quat> q;             ///< principal frame -> world
   std::vector<Vec3> L_body;        ///< angular momentum in the principal frame (kg m^2/s)
@@ -48,6 +49,7 @@ struct Simulation::State {
   std::vector<double> s_radius;
   std::vector<Vec3> s_pos;          ///< centre, world frame (m)
   std::vector<Vec3> s_pos_at_build; ///< centre when the lists were built
+  double max_moved = 0;             ///< largest sphere displacement since the lists were built (m)
 
   // Walls.
   std::vector<PlaneWall> walls;
@@ -75,7 +77,7 @@ struct Simulation::State {
 };
 
 // Stages of the time step (docs/step.md), each in its own file.
-void updateSpheres(Simulation::State& s);           // sphere world positions and body angular velocities
+void updateSpheres(Simulation::State& s);           // sphere world positions, body angular velocities, max_moved
 bool listsNeedRebuild(const Simulation::State& s);  // has any gap closed by more than the skin?
 void rebuildContactLists(Simulation::State& s);     // new candidate lists, history carried over
 void computeForces(Simulation::State& s);           // contact laws, then per-body sums with gravity

@@ -19,7 +19,6 @@ void Simulation::step() {
   if (listsNeedRebuild(s)) rebuildContactLists(s);
   computeForces(s);     // F(t + dt), T(t + dt)
   kickHalf(s, dt);      // v(t + dt), L(t + dt)
-  updateSpheres(s);     // angular velocities for the new L
   checkFinite(s);
 }
 

@@ -1,0 +1,27 @@
+#pragma once
+// Random non-overlapping insertion of bodies: uniform positions in a region and uniform orientations on SO(3).
+#include <random>
+#include <vector>
+
+#include "cubepack/shape.hpp"
+#include "cubepack/simulation.hpp"
+
+namespace cubepack {
+
+/// Where and how densely bodies are inserted.
+struct InsertionRegion {
+  Vec3 lo = Vec3::Zero();        ///< lower corner (m); bodies lie wholly inside
+  Vec3 hi = Vec3::Zero();        ///< upper corner in x and y (m); z grows as needed
+  double fill_fraction = 0.25;   ///< solid fraction aimed at in the region (-)
+};
+
+/// A uniformly random rotation (Shoemake's method).
+[[nodiscard]] Quat uniformRandomRotation(std::mt19937_64& rng);
+
+/// `count` poses of template `shape` (id `shape_id`) that do not overlap each other, with uniformly random
+/// orientations. The region is filled slab by slab from lo.z upwards, each slab to `fill_fraction`, so the
+/// cost is linear in `count`; bodies are tested as their bounding boxes (cube, cuboid) or spheres (others).
+[[nodiscard]] std::vector<BodyInit> randomInsertion(const ShapeTemplate& shape, int shape_id, int count,
+                                                    const InsertionRegion& region, std::mt19937_64& rng);
+
+}  // namespace cubepack
