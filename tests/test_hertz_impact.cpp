@@ -78,7 +78,7 @@ struct ImpactMeasurement {
 /// (independent of the engine's contact records); the entry and exit times are located by linear
 /// interpolation of the overlap between the samples either side of zero. Near zero overlap the motion is
 /// almost uniform (the Hertz force grows as t^(3/2)), so that interpolation is exact to O(dt^2).
-ImpactMeasurement runImpact(bool wall, double v, int steps_per_contact) {
+ImpactMeasurement runImpact(bool wall, double v, int steps_per_contact, const Material& wall_material = elasticMaterial()) {
   const Material material = elasticMaterial();
   ShapeSpec spec;
   spec.type = ShapeSpec::Type::Sphere;
@@ -86,14 +86,14 @@ ImpactMeasurement runImpact(bool wall, double v, int steps_per_contact) {
   const ShapeTemplate sphere = makeTemplate(spec, kDensity, MassModel::Solid);
   const double m = sphere.mass;
 
-  const PairParameters pp = pairParameters(material, material);
+  const PairParameters pp = pairParameters(material, wall ? wall_material : material);
   const double R_bar = wall ? kRadius : kRadius / 2;
   const double m_bar = wall ? m : m / 2;
   const HertzPrediction ref = predict(pp.E_star, R_bar, m_bar, v);
 
   SimulationSettings settings;
   settings.material = material;
-  settings.wall_material = material;
+  settings.wall_material = wall_material;
   settings.gravity = Vec3::Zero();
   settings.time_step = ref.duration / steps_per_contact;
   settings.threads = 1;
@@ -196,6 +196,16 @@ TEST(HertzImpact, SphereSphere) {
       SCOPED_TRACE(testing::Message() << "v = " << v << " m/s, " << n << " steps per contact");
       runImpact(false, v, n);
     }
+}
+
+TEST(HertzImpact, SphereOnWallOfOtherMaterial) {
+  // The wall's own E and sigma enter E* (1/E* = (1 - s_i^2)/E_i + (1 - s_w^2)/E_w): a wall five times stiffer
+  // with sigma = 0.2 changes delta_max by 18%, so the 1% tolerances tell the wall's material from the
+  // particle's.
+  Material wall = elasticMaterial();
+  wall.youngs_modulus = 5 * kYoungs;
+  wall.poisson_ratio = 0.2;
+  runImpact(true, 1.0, 1000, wall);
 }
 
 TEST(HertzImpact, MaxForceEqualsContactLaw) {

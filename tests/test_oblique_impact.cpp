@@ -197,6 +197,36 @@ TEST(ObliqueImpact, MindlinInitialStiffness) {
   }
 }
 
+TEST(ObliqueImpact, MindlinInitialStiffnessUnlikeMaterials) {
+  // Particle on a wall of another material: the initial stiffness is still Mindlin's 8 G* a with
+  // 1/G* = (2 - s_i)/G_i + (2 - s_j)/G_j (1%, as above).
+  Material particle = wallMaterial(true), wall = wallMaterial(true);
+  particle.poisson_ratio = 0.25;
+  wall.youngs_modulus = 4 * kYoungs;
+  wall.poisson_ratio = 0.35;
+  const PairParameters pp = pairParameters(particle, wall);
+  const double G_i = particle.youngs_modulus / (2 * (1 + particle.poisson_ratio));
+  const double G_j = wall.youngs_modulus / (2 * (1 + wall.poisson_ratio));
+  const double G_star = 1.0 / ((2 - particle.poisson_ratio) / G_i + (2 - wall.poisson_ratio) / G_j);
+  EXPECT_NEAR(pp.G_star / G_star, 1.0, 1e-12);
+  ContactKinematics k;
+  k.normal = Vec3(0, 0, -1);
+  k.overlap = 2e-6;
+  k.R_bar = kRadius;
+  k.m_bar = 1e-3;
+  k.w_rel = Vec3::Zero();
+  const double increment = 1e-13;  // < 1e-6 of any delta_t,max here (~7e-7 m)
+  const double dt = 1e-6;
+  k.v_rel = Vec3(0, increment / dt, 0);
+  Vec3 history = Vec3::Zero();
+  const ContactForce f = evaluateContact(k, pp, dt, history);
+  const Vec3 f_t = f.force - f.force.dot(k.normal) * k.normal;
+  const double stiffness = f_t.norm() / increment;
+  const double a = std::sqrt(k.R_bar * k.overlap);
+  std::printf("  unlike materials: dF_t/d(delta_t) %.6e, 8 G* a %.6e\n", stiffness, 8 * G_star * a);
+  EXPECT_NEAR(stiffness / (8 * G_star * a), 1.0, 0.01);
+}
+
 TEST(ObliqueImpact, CoulombLimit) {
   // Past delta_t,max the tangential force is mu |F_cn| (exactly) and the contact reports sliding.
   const Material material = wallMaterial(true);
