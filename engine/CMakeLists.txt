@@ -1,3 +1,5 @@
+# The analysis of packings is one file per measure in src/analysis/.
+file(GLOB CUBEPACK_ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/*.cpp)
 add_library(cubepack_engine
   src/material.cpp
   src/shape.cpp
@@ -12,6 +14,8 @@ add_library(cubepack_engine
   src/contact_list.cpp
   src/contact_forces.cpp
   src/random_insertion.cpp
+  src/snapshot.cpp
+  ${CUBEPACK_ANALYSIS_SOURCES}
 )
 target_include_directories(cubepack_engine PUBLIC include PRIVATE src)
 target_link_libraries(cubepack_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)

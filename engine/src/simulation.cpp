@@ -95,6 +95,7 @@ const SimulationSettings& Simulation::settings() const { return s_->settings; }
 const StepStats& Simulation::stats() const { return s_->stats; }
 int Simulation::bodyCount() const { return s_->bodyCount(); }
 int Simulation::wallCount() const { return static_cast<int>(s_->walls.size()); }
+int Simulation::shapeCount() const { return static_cast<int>(s_->shapes.size()); }
 const ShapeTemplate& Simulation::shape(int id) const { return s_->shapes.at(id); }
 int Simulation::bodyShape(int b) const { return s_->shape.at(b); }
 double Simulation::bodyMass(int b) const { return 1.0 / s_->inv_mass.at(b); }

@@ -80,6 +80,7 @@ class Simulation {
 
   int bodyCount() const;
   int wallCount() const;
+  int shapeCount() const;
   const ShapeTemplate& shape(int id) const;
   int bodyShape(int body) const;
   double bodyMass(int body) const;
