@@ -58,9 +58,9 @@ class Cli : public testing::Test {
     if (!HasFailure()) fs::remove_all(dir_);
   }
 
-  /// Run `cubepack ARGS` in the test's folder.
-  Outcome cubepack(const std::string& args) {
-    const std::string command = "cd " + quoted(dir_) + " && " + quoted(CUBEPACK_BINARY) + " " + args + " > " +
+  /// Run `cubepack ARGS` in the test's folder, with `environment` ("NAME=value ...") set.
+  Outcome cubepack(const std::string& args, const std::string& environment = "") {
+    const std::string command = "cd " + quoted(dir_) + " && " + environment + " " + quoted(CUBEPACK_BINARY) + " " + args + " > " +
                                 quoted(dir_ / "stdout") + " 2> " + quoted(dir_ / "stderr");
     const int status = std::system(command.c_str());
     Outcome o;
@@ -106,7 +106,7 @@ json cubesInABoxJob() {
     bodies.push_back(json{{"shape", {{"type", "cube"}, {"side", 0.01}}},
                           {"position", {-0.018 + 0.018 * i, -0.018 + 0.018 * j, 0.01 + 0.018 * layer}},
                           {"orientation", orientation},
-                          {"velocity", {0.05 * std::sin(k), 0.05 * std::cos(k), 0}}});
+                          {"velocity", {0.05 * std::sin(k), 0.05 * std::cos(k), -0.5}}});
   }
   json walls = json::array();
   const double half_width = 0.03;
@@ -119,7 +119,7 @@ json cubesInABoxJob() {
       walls.push_back({{"point", point}, {"normal", normal}});
     }
   }
-  return {{"name", "box"}, {"duration", 0.15}, {"record", {{"every_steps", 50}}}, {"bodies", bodies}, {"walls", walls}};
+  return {{"name", "box"}, {"duration", 0.06}, {"record", {{"every_steps", 50}}}, {"bodies", bodies}, {"walls", walls}};
 }
 
 TEST_F(Cli, HelpDocumentsEverySubcommandAndOption) {
@@ -239,12 +239,13 @@ TEST_F(Cli, DefaultOutputFolderIsNamedAfterTheJobAndTime) {
   EXPECT_TRUE(fs::exists(runs[0] / "trajectory.csv"));
 }
 
-// Slow: excluded from the sanitizer build.
-TEST_F(Cli, ThreadCountDoesNotChangeTheTrajectorySlow) {
+TEST_F(Cli, ThreadCountDoesNotChangeTheTrajectory) {
   write("job.json", cubesInABoxJob());
   const auto one = cubepack("run job.json --out one --threads 1");
   ASSERT_EQ(one.code, 0) << one.err;
-  const auto two = cubepack("run job.json --out two --threads 2");
+  // Threads that sleep rather than spin at a barrier: with other tests sharing the cores, spinning threads
+  // make this run some twenty times slower (the result is the same either way).
+  const auto two = cubepack("run job.json --out two --threads 2", "OMP_WAIT_POLICY=passive");
   ASSERT_EQ(two.code, 0) << two.err;
   const std::string a = readText(dir_ / "one" / "trajectory.csv");
   const std::string b = readText(dir_ / "two" / "trajectory.csv");
@@ -252,7 +253,7 @@ TEST_F(Cli, ThreadCountDoesNotChangeTheTrajectorySlow) {
   int touching = 0;
   const auto rows = lines(a);
   for (std::size_t r = 1; r < rows.size(); ++r) touching += std::stod(rows[r].substr(rows[r].rfind(',') + 1)) > 0;
-  EXPECT_GT(touching, 1000);
+  EXPECT_GT(touching, 500);
   EXPECT_TRUE(a == b) << "trajectory.csv differs between --threads 1 and --threads 2";
 }
 
