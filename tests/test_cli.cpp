@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "cubepack/app/explicit_job_runner.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -302,6 +304,43 @@ TEST_F(Cli, ExampleJobsValidate) {
     const auto o = cubepack("validate " + quoted(fs::path(CUBEPACK_SOURCE_DIR) / "examples" / name));
     EXPECT_EQ(o.code, 0) << name << ": " << o.err;
   }
+}
+
+// ---- the job runner, called directly ----
+
+TEST(JobRunner, EqualShapesShareOneTemplate) {
+  json job = headOnJob();
+  job["bodies"].push_back({{"shape", {{"type", "cube"}, {"side", 0.01}}}, {"position", {0, 0.05, 0}}});
+  job["bodies"].push_back({{"shape", {{"type", "cube"}, {"side", 0.01}}}, {"position", {0, 0.1, 0}}});
+  const auto parse = cubepack::parseJobConfig(job);
+  ASSERT_TRUE(parse.ok());
+  auto prepared = cubepack::prepareExplicitJob(parse.config);
+  ASSERT_TRUE(prepared.job) << cubepack::toString(prepared.errors.front());
+  const auto& simulation = prepared.job->simulation;
+  EXPECT_EQ(simulation.bodyShape(0), simulation.bodyShape(1));
+  EXPECT_EQ(simulation.bodyShape(2), simulation.bodyShape(3));
+  EXPECT_NE(simulation.bodyShape(0), simulation.bodyShape(2));
+  EXPECT_EQ(prepared.job->steps, 100);
+}
+
+TEST(JobRunner, AutomaticTimeStepResolvesTheFallToTheFloor) {
+  // One sphere 3 cm above a floor: it lands at sqrt(2 g h), h the gap under it.
+  const json job = {{"duration", 0.1},
+                    {"bodies", {{{"shape", sphere(0.005)}, {"position", {0, 0, 0.03}}}}},
+                    {"walls", {{{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}}};
+  const auto parse = cubepack::parseJobConfig(job);
+  ASSERT_TRUE(parse.ok());
+  EXPECT_DOUBLE_EQ(cubepack::expectedMaxSpeed(parse.config, {0.005}), std::sqrt(2 * 9.81 * 0.025));
+  auto prepared = cubepack::prepareExplicitJob(parse.config);
+  ASSERT_TRUE(prepared.job);
+  const auto& shape = prepared.job->simulation.shape(0);
+  EXPECT_EQ(*prepared.job->config.time_step,
+            cubepack::autoTimeStep({shape}, parse.config.material, parse.config.wall_material,
+                                   std::sqrt(2 * 9.81 * 0.025)));
+  // Without gravity and at rest, the floor of 0.1 m/s.
+  json still = job;
+  still["gravity"] = {0, 0, 0};
+  EXPECT_EQ(cubepack::expectedMaxSpeed(cubepack::parseJobConfig(still).config, {0.005}), 0.1);
 }
 
 }  // namespace
