@@ -49,11 +49,11 @@ void addBox(Simulation& sim, double amplitude) {
   floor_motion.axis = Vec3::UnitZ();
   floor_motion.amplitude = amplitude;
   floor_motion.frequency = amplitude > 0 ? 50.0 : 0.0;
-  sim.addWall({Vec3::Zero(), Vec3::UnitZ(), floor_motion});
-  sim.addWall({Vec3(-kHalfBox, 0, 0), Vec3::UnitX(), {}});
-  sim.addWall({Vec3(kHalfBox, 0, 0), -Vec3::UnitX(), {}});
-  sim.addWall({Vec3(0, -kHalfBox, 0), Vec3::UnitY(), {}});
-  sim.addWall({Vec3(0, kHalfBox, 0), -Vec3::UnitY(), {}});
+  sim.addWall(PlaneWall{Vec3::Zero(), Vec3::UnitZ(), floor_motion});
+  sim.addWall(PlaneWall{Vec3(-kHalfBox, 0, 0), Vec3::UnitX(), {}});
+  sim.addWall(PlaneWall{Vec3(kHalfBox, 0, 0), -Vec3::UnitX(), {}});
+  sim.addWall(PlaneWall{Vec3(0, -kHalfBox, 0), Vec3::UnitY(), {}});
+  sim.addWall(PlaneWall{Vec3(0, kHalfBox, 0), -Vec3::UnitY(), {}});
 }
 
 // Packing fraction from the mean centre height, as the peers report it: N L^3 / (A_box 2 <z>).

@@ -3,10 +3,10 @@
 // Gross sliding: when the contact point slides throughout, rigid-body Coulomb impact theory gives, for a solid
 // sphere (I = 2/5 m R^2) with normal impulse J_n = m (1 + e) v_n,
 //   dv_t = -mu (1 + e) v_n,   d(omega) = (5/2) mu (1 + e) v_n / R,
-// the spin turning the sphere towards rolling. The engine caps sliding friction at mu times the total normal
-// force (contact_model.cpp), which is what makes this hold with damping too. (PHYSICS.md's table writes the cap
-// as mu |F_cn|, the elastic part; with that cap the damped friction impulse would be mu J_cn, J_cn = int F_cn dt
-// = 1.435 m v_n for e = 0.5 instead of 1.5 m v_n. The damped test prints both, so the choice stays visible.)
+// the spin turning the sphere towards rolling. By default the engine caps sliding friction at mu |F_cn|, the
+// Hertz part of the normal force (the paper's form, PHYSICS.md §2); then the friction impulse is mu J_cn,
+// J_cn = int F_cn dt while the contact presses (1.370 m v_n for e = 0.5 instead of 1.5 m v_n). With CoulombLimit::Total the cap is mu times
+// the total normal force and the theory above holds with damping too. Without damping the two agree.
 //
 // Sticking: at a fixed overlap, the initial tangential stiffness dF_t/d(delta_t) equals Mindlin's 8 G* a.
 #include <gtest/gtest.h>
@@ -38,20 +38,22 @@ void scaledCollision(double c_n, double& elastic_impulse, double& restitution) {
     const double xp = std::max(x, 0.0);
     return -std::max(std::pow(xp, 1.5) + 3.0 * c_n * std::pow(xp, 0.25) * v, 0.0);
   };
-  auto elastic = [](double x) { return std::pow(std::max(x, 0.0), 1.5); };
+  // Friction acts while the contact presses (total normal force > 0): once the total force is clamped at zero
+  // near the end of the contact there is no normal load, so no friction, although the overlap lasts.
+  auto elastic = [&](double x, double v) { return accel(x, v) < 0 ? std::pow(std::max(x, 0.0), 1.5) : 0.0; };
   double x = 0, v = 1, t = 0, J = 0;
   while (true) {
+    const double x0 = x, v0 = v;
     const double k1x = v, k1v = accel(x, v);
     const double k2x = v + 0.5 * h * k1v, k2v = accel(x + 0.5 * h * k1x, v + 0.5 * h * k1v);
     const double k3x = v + 0.5 * h * k2v, k3v = accel(x + 0.5 * h * k2x, v + 0.5 * h * k2v);
     const double k4x = v + h * k3v, k4v = accel(x + h * k3x, v + h * k3v);
     const double x1 = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x);
-    J += 0.5 * h * (elastic(x) + elastic(x1));
     x = x1;
     v += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
+    J += 0.5 * h * (elastic(x0, v0) + elastic(x, v));
     t += h;
-    // Run on to x = 0, past the clamp: there the total normal force is held at zero (the sphere moves off
-    // force-free), but the overlap, hence F_cn and the friction cap mu |F_cn|, lasts until x = 0.
+    // Run on to x = 0, past the clamp, where the sphere moves off force-free.
     if (t > 10 * h && x <= 0) break;
   }
   elastic_impulse = J;
@@ -79,7 +81,7 @@ struct Rebound {
 };
 
 /// Sphere hits the floor z = 0 moving (+v_t, 0, -v_n), no spin; returns the state once it has left.
-Rebound runOblique(const Material& material, double v_n, double v_t) {
+Rebound runOblique(const Material& material, double v_n, double v_t, CoulombLimit limit = CoulombLimit::Elastic) {
   ShapeSpec spec;
   spec.type = ShapeSpec::Type::Sphere;
   spec.radius = kRadius;
@@ -92,6 +94,7 @@ Rebound runOblique(const Material& material, double v_n, double v_t) {
   settings.material = material;
   settings.wall_material = material;
   settings.gravity = Vec3::Zero();
+  settings.coulomb_limit = limit;
   settings.time_step = t_c / 2000;  // 2000 steps per contact: the Coulomb impulse is sampled to < 1e-3
   settings.threads = 1;
   Simulation sim(settings);
@@ -140,14 +143,21 @@ TEST(ObliqueImpact, GrossSlidingElastic) {
 
 TEST(ObliqueImpact, GrossSlidingDamped) {
   // Requested e = 0.5: v_t/v_n = 3 > (7/2) mu (1 + e) = 1.575, so sliding throughout. The normal rebound
-  // matches e within 2% (as test_restitution.cpp); dv_t and the spin follow Coulomb theory within 2%, as in
-  // the elastic case.
+  // matches e within 2% (as test_restitution.cpp). With the Coulomb limit on the total normal force
+  // (CoulombLimit::Total), dv_t and the spin follow rigid-body Coulomb theory within 2%, as in the elastic
+  // case; with the paper's limit mu |F_cn| (the default) the tangential impulse is mu times the Hertz part
+  // of the normal impulse, J_cn from the scaled collision.
   const double v_n = 0.2, v_t = 0.6, e = 0.5;
   const Material material = wallMaterial(false);
   const PairParameters pp = pairParameters(material, material);
   double J_cn = 0, e_ref = 0;
   scaledCollision(pp.c_n, J_cn, e_ref);
-  const Rebound r = runOblique(material, v_n, v_t);
+  const Rebound paper = runOblique(material, v_n, v_t, CoulombLimit::Elastic);
+  std::printf("  e = 0.5, limit mu |F_cn|: dv_t %.6f (ref %.6f)\n", paper.velocity.x() - v_t, -kMu * J_cn * v_n);
+  EXPECT_NEAR((paper.velocity.x() - v_t) / (-kMu * J_cn * v_n), 1.0, 0.02);
+  EXPECT_NEAR(paper.omega.y() / (2.5 * kMu * J_cn * v_n / kRadius), 1.0, 0.02);
+
+  const Rebound r = runOblique(material, v_n, v_t, CoulombLimit::Total);
   const double dv_t = r.velocity.x() - v_t;
   const double dv_t_expected = -kMu * (1 + e) * v_n;
   const double omega_expected = 2.5 * kMu * (1 + e) * v_n / kRadius;

@@ -18,7 +18,7 @@ void sphereSphereForces(Simulation::State& s, double& max_overlap) {
   for (long p = 0; p < pairs; ++p) {
     const int i = s.pair_i[p], j = s.pairs.partner[p];
     const double ri = s.s_radius[i], rj = s.s_radius[j];
-    const Vec3 d = s.s_pos[j] - s.s_pos[i];
+    const Vec3 d = s.periodicity.minimumImage(s.s_pos[j] - s.s_pos[i]);
     const double dist2 = d.squaredNorm();
     ContactOutput& out = s.pair_out[p];
     if (dist2 >= (ri + rj) * (ri + rj)) {
@@ -34,7 +34,8 @@ void sphereSphereForces(Simulation::State& s, double& max_overlap) {
     k.R_bar = ri * rj / (ri + rj);
     k.m_bar = 1.0 / (s.inv_mass[bi] + s.inv_mass[bj]);
     const Vec3 point = s.s_pos[i] + (ri - 0.5 * k.overlap) * k.normal;
-    const Vec3 arm_i = point - s.x[bi], arm_j = point - s.x[bj];
+    // Across a periodic boundary sphere j's image sits at s_pos[i] + d: its arm is taken from there.
+    const Vec3 arm_i = point - s.x[bi], arm_j = (s.s_pos[j] - s.x[bj]) + (point - s.s_pos[i] - d);
     k.v_rel = s.v[bj] + s.w[bj].cross(arm_j) - s.v[bi] - s.w[bi].cross(arm_i);
     k.w_rel = s.w[bi] - s.w[bj];
     const ContactForce f = evaluateContact(k, s.particle_pair, dt, s.pair_history[p]);
@@ -52,18 +53,18 @@ void sphereWallForces(Simulation::State& s, double& max_overlap) {
   if (contacts == 0) return;
   const double dt = s.settings.time_step;
   const std::size_t walls = s.walls.size();
-  std::vector<Vec3> plane_point(walls), wall_velocity(walls);
+  std::vector<Vec3> shift(walls), wall_velocity(walls);
   for (std::size_t k = 0; k < walls; ++k) {
-    plane_point[k] = s.walls[k].point + s.wallDisplacement(int(k), s.time);
+    shift[k] = s.wallDisplacement(int(k), s.time);
     wall_velocity[k] = s.wallVelocity(int(k), s.time);
   }
   double largest = 0;
 #pragma omp parallel for num_threads(s.threads) schedule(static) reduction(max : largest)
   for (long c = 0; c < contacts; ++c) {
     const int i = s.wc_sphere[c], wall = s.wc_wall[c];
-    const Vec3& n_wall = s.walls[wall].normal;
     const double r = s.s_radius[i];
-    const double overlap = r - (s.s_pos[i] - plane_point[wall]).dot(n_wall);
+    Vec3 normal;
+    const double overlap = s.walls[wall].overlap(shift[wall], s.s_pos[i], r, normal);
     ContactOutput& out = s.wc_out[c];
     if (overlap <= 0) {
       s.wc_history[c].setZero();
@@ -72,7 +73,7 @@ void sphereWallForces(Simulation::State& s, double& max_overlap) {
     }
     const int b = s.s_body[i];
     ContactKinematics k;
-    k.normal = -n_wall;
+    k.normal = normal;
     k.overlap = overlap;
     k.R_bar = r;
     k.m_bar = 1.0 / s.inv_mass[b];

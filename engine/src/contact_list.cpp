@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #include "simulation_state.hpp"
@@ -11,10 +12,6 @@
 namespace cubepack {
 
 namespace {
-
-double wallNormalOffset(const Simulation::State& s, int k, double t) {
-  return s.wallDisplacement(k, t).dot(s.walls[k].normal);
-}
 
 // Carry the history of pairs present in both lists (rows sorted by partner, so a merge per row).
 void carryPairHistory(const PairList& old_pairs, const std::vector<Vec3>& old_history, const PairList& pairs,
@@ -44,8 +41,8 @@ void buildWallCandidates(Simulation::State& s) {
     s.wc_out.clear();
     return;
   }
-  std::vector<Vec3> plane_point(walls);
-  for (int k = 0; k < walls; ++k) plane_point[k] = s.walls[k].point + s.wallDisplacement(k, s.time);
+  std::vector<Vec3> shift(walls);
+  for (int k = 0; k < walls; ++k) shift[k] = s.wallDisplacement(k, s.time);
 
   const int nt = s.threads;
   std::vector<std::vector<int>> block(nt);
@@ -55,7 +52,8 @@ void buildWallCandidates(Simulation::State& s) {
     const int begin = static_cast<int>(std::int64_t(n) * t / nt), end = static_cast<int>(std::int64_t(n) * (t + 1) / nt);
     for (int i = begin; i < end; ++i)
       for (int k = 0; k < walls; ++k) {
-        const double gap = (s.s_pos[i] - plane_point[k]).dot(s.walls[k].normal) - s.s_radius[i];
+        Vec3 normal;
+        const double gap = -s.walls[k].overlap(shift[k], s.s_pos[i], s.s_radius[i], normal);
         if (gap < s.skin_length) block[t].push_back(i * walls + k);
       }
   }
@@ -101,15 +99,31 @@ bool listsNeedRebuild(const Simulation::State& s) {
   const double moved = s.max_moved;
   double wall_moved = 0;
   for (std::size_t k = 0; k < s.walls.size(); ++k)
-    wall_moved = std::max(wall_moved, std::abs(wallNormalOffset(s, int(k), s.time) - s.wall_offset_at_build[k]));
+    wall_moved = std::max(wall_moved, s.walls[k].approach(s.wallDisplacement(int(k), s.time) - s.wall_shift_at_build[k]));
   // A sphere-sphere gap shrinks by at most twice the largest sphere displacement, a sphere-wall gap by the
   // displacement plus the wall's.
   return 2 * moved >= s.skin_length || moved + wall_moved >= s.skin_length;
 }
 
+// Bodies that left the periodic cell come back in at the other side, with their spheres.
+void wrapPeriodicBodies(Simulation::State& s) {
+  if (!s.periodicity.any()) return;
+  const int n = s.bodyCount();
+  for (int b = 0; b < n; ++b) {
+    Vec3 shift = Vec3::Zero();
+    for (int k = 0; k < 3; ++k)
+      if (s.periodicity.periodic[k])
+        shift[k] = -s.periodicity.length[k] * std::floor((s.x[b][k] - s.periodicity.lo[k]) / s.periodicity.length[k]);
+    if (shift.isZero()) continue;
+    s.x[b] += shift;
+    for (int i = s.sphere_begin[b]; i < s.sphere_begin[b + 1]; ++i) s.s_pos[i] += shift;
+  }
+}
+
 void rebuildContactLists(Simulation::State& s) {
+  wrapPeriodicBodies(s);
   PairList pairs;
-  buildPairList(s.s_pos, s.s_radius, s.s_body, s.skin_length, s.threads, pairs);
+  buildPairList(s.s_pos, s.s_radius, s.s_body, s.skin_length, s.threads, pairs, s.periodicity);
   std::vector<Vec3> history;
   carryPairHistory(s.pairs, s.pair_history, pairs, history, s.threads);
   s.pairs = std::move(pairs);
@@ -125,8 +139,8 @@ void rebuildContactLists(Simulation::State& s) {
 
   s.s_pos_at_build = s.s_pos;
   s.max_moved = 0;
-  s.wall_offset_at_build.resize(s.walls.size());
-  for (std::size_t k = 0; k < s.walls.size(); ++k) s.wall_offset_at_build[k] = wallNormalOffset(s, int(k), s.time);
+  s.wall_shift_at_build.resize(s.walls.size());
+  for (std::size_t k = 0; k < s.walls.size(); ++k) s.wall_shift_at_build[k] = s.wallDisplacement(int(k), s.time);
   s.list_current = true;
   ++s.stats.neighbor_rebuilds;
   s.stats.pair_count = static_cast<long>(s.pairs.size() + s.wc_sphere.size());

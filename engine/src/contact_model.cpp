@@ -32,12 +32,14 @@ ContactForce evaluateContact(const ContactKinematics& k, const PairParameters& p
     // delta_t,max = mu_s E*/(4 G*) delta_n: the paper's mu_s (2 - s)/(2(1 - s)) delta_n for like materials,
     // and in general the value for which the initial stiffness is Mindlin's 8 G* a.
     const double dt_max = p.mu_s * p.E_star / (4.0 * p.G_star) * k.overlap;
+    // The limit is mu_s |F_cn| (the paper's form) or, as a setting, mu_s times the total normal force, with
+    // which a sliding impact transfers mu_s times the normal impulse as rigid-body Coulomb theory has it.
+    const double F_limit = p.coulomb_on_total_normal ? F_n : F_cn;
     double len = tangential.norm();
     if (len >= dt_max) {
-      // Gross sliding: Coulomb on the total normal force, so a sliding impact transfers mu times the
-      // normal impulse as rigid-body Coulomb theory has it. The history stays at the slip distance.
+      // Gross sliding: the Coulomb force; the history stays at the slip distance.
       tangential *= dt_max / len;
-      out.force += p.mu_s * F_n * (tangential / dt_max);
+      out.force += p.mu_s * F_limit * (tangential / dt_max);
       out.sliding = true;
     } else if (len > 0) {
       const double ratio = len / dt_max;
@@ -46,7 +48,7 @@ ContactForce evaluateContact(const ContactKinematics& k, const PairParameters& p
       const double eta_t = p.c_t * std::sqrt(6.0 * p.mu_s * k.m_bar * F_cn * std::sqrt(one_minus) / dt_max);
       // On i the spring pulls along the displacement of j relative to i; the dashpot along v_t.
       Vec3 F_t = F_ct * (tangential / len) + eta_t * v_t;
-      const double limit = p.mu_s * F_n;
+      const double limit = p.mu_s * F_limit;
       const double F_t_len = F_t.norm();
       if (F_t_len > limit) {
         F_t *= limit / F_t_len;

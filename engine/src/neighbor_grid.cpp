@@ -3,55 +3,106 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
 namespace cubepack {
 
 void buildPairList(const std::vector<Vec3>& position, const std::vector<double>& radius,
-                   const std::vector<int>& owner, double skin, int threads, PairList& out) {
+                   const std::vector<int>& owner, double skin, int threads, PairList& out,
+                   const Periodicity& periodicity) {
   const int n = static_cast<int>(position.size());
   out.row_start.assign(n + 1, 0);
   out.partner.clear();
   if (n == 0) return;
 
-  Vec3 lo = position[0], hi = position[0];
+  // Along periodic axes positions are binned wrapped into the period.
+  auto wrapped = [&](const Vec3& p) {
+    Vec3 w = p;
+    for (int k = 0; k < 3; ++k)
+      if (periodicity.periodic[k]) {
+        w[k] = periodicity.lo[k] + std::fmod(p[k] - periodicity.lo[k], periodicity.length[k]);
+        if (w[k] < periodicity.lo[k]) w[k] += periodicity.length[k];
+      }
+    return w;
+  };
+  std::vector<Vec3> binned(n);
+  for (int i = 0; i < n; ++i) binned[i] = wrapped(position[i]);
+  Vec3 lo = binned[0], hi = binned[0];
   double r_max = 0;
   for (int i = 0; i < n; ++i) {
-    lo = lo.cwiseMin(position[i]);
-    hi = hi.cwiseMax(position[i]);
+    lo = lo.cwiseMin(binned[i]);
+    hi = hi.cwiseMax(binned[i]);
     r_max = std::max(r_max, radius[i]);
   }
-  // Cells at least as wide as the longest pair distance, so partners lie in the 27 cells around a sphere.
-  // A sparse cloud (one far-flung sphere) would ask for a huge grid: widen the cells until the grid has
-  // no more cells than a few per sphere, which keeps memory and the cell sweep linear in n.
-  double cell = std::max(2 * r_max + skin, 1e-12);
+  for (int k = 0; k < 3; ++k)
+    if (periodicity.periodic[k]) {
+      lo[k] = periodicity.lo[k];
+      hi[k] = periodicity.lo[k] + periodicity.length[k];
+    }
+  // Cells at least as wide as the longest pair distance, so partners lie in the 27 cells around a sphere;
+  // along a periodic axis the cells tile the period exactly. A compact cloud is binned in a dense array of
+  // cells; a sparse one (a few far-flung spheres) would need a huge array, so its occupied cells are sorted
+  // instead and found by binary search.
+  const double cell = std::max(2 * r_max + skin, 1e-12);
   const Vec3 extent = hi - lo;
   std::int64_t dims[3];
-  for (;;) {
-    for (int k = 0; k < 3; ++k) dims[k] = static_cast<std::int64_t>(extent[k] / cell) + 1;
-    if (dims[0] * dims[1] * dims[2] <= 4 * std::int64_t(n) + 64) break;
-    cell *= 1.5;
+  Vec3 width;
+  double cells_needed = 1;
+  for (int k = 0; k < 3; ++k) {
+    const double count = periodicity.periodic[k] ? std::max(1.0, std::floor(extent[k] / cell)) : std::floor(extent[k] / cell) + 1;
+    cells_needed *= count;
+    dims[k] = static_cast<std::int64_t>(std::min(count, 4e18));
+    width[k] = periodicity.periodic[k] ? extent[k] / dims[k] : cell;
   }
-  const std::int64_t cell_count = dims[0] * dims[1] * dims[2];
+  const bool dense = cells_needed <= 4.0 * n + 64;
   auto cellCoord = [&](const Vec3& p, int k) {
-    return std::min<std::int64_t>(dims[k] - 1, static_cast<std::int64_t>((p[k] - lo[k]) / cell));
+    const double c = std::clamp(std::floor((p[k] - lo[k]) / width[k]), 0.0, double(dims[k] - 1));
+    return static_cast<std::int64_t>(c);
   };
+  using CellKey = std::array<std::int64_t, 3>;  // (z, y, x): sorts like the dense array's index
+  auto keyOf = [&](const Vec3& p) { return CellKey{cellCoord(p, 2), cellCoord(p, 1), cellCoord(p, 0)}; };
 
-  // Counting sort of spheres by cell, in index order within a cell.
-  std::vector<std::int64_t> cell_of(n);
-  std::vector<int> cell_start(cell_count + 1, 0);
-  for (int i = 0; i < n; ++i) {
-    const Vec3& p = position[i];
-    cell_of[i] = (cellCoord(p, 2) * dims[1] + cellCoord(p, 1)) * dims[0] + cellCoord(p, 0);
-    ++cell_start[cell_of[i] + 1];
-  }
-  for (std::int64_t c = 0; c < cell_count; ++c) cell_start[c + 1] += cell_start[c];
+  // Spheres grouped by cell, in index order within a cell; `cellSpan(key)` gives the group of a cell.
   std::vector<int> sorted(n);
-  {
+  std::vector<int> cell_start;
+  std::vector<CellKey> occupied;  // sparse mode: the occupied cells in key order
+  if (dense) {
+    const std::int64_t cell_count = dims[0] * dims[1] * dims[2];
+    std::vector<std::int64_t> cell_of(n);
+    cell_start.assign(cell_count + 1, 0);
+    for (int i = 0; i < n; ++i) {
+      const CellKey key = keyOf(binned[i]);
+      cell_of[i] = (key[0] * dims[1] + key[1]) * dims[0] + key[2];
+      ++cell_start[cell_of[i] + 1];
+    }
+    for (std::int64_t c = 0; c < cell_count; ++c) cell_start[c + 1] += cell_start[c];
     std::vector<int> fill(cell_start.begin(), cell_start.end() - 1);
     for (int i = 0; i < n; ++i) sorted[fill[cell_of[i]]++] = i;
+  } else {
+    std::vector<std::pair<CellKey, int>> keyed(n);
+    for (int i = 0; i < n; ++i) keyed[i] = {keyOf(binned[i]), i};
+    std::sort(keyed.begin(), keyed.end());
+    for (int i = 0; i < n; ++i) {
+      sorted[i] = keyed[i].second;
+      if (i == 0 || keyed[i].first != keyed[i - 1].first) {
+        occupied.push_back(keyed[i].first);
+        cell_start.push_back(i);
+      }
+    }
+    cell_start.push_back(n);
   }
+  auto cellSpan = [&](const CellKey& key) -> std::pair<int, int> {
+    if (dense) {
+      const std::int64_t c = (key[0] * dims[1] + key[1]) * dims[0] + key[2];
+      return {cell_start[c], cell_start[c + 1]};
+    }
+    const auto it = std::lower_bound(occupied.begin(), occupied.end(), key);
+    if (it == occupied.end() || *it != key) return {0, 0};
+    const std::size_t c = it - occupied.begin();
+    return {cell_start[c], cell_start[c + 1]};
+  };
 
   // Each thread takes a contiguous block of rows; the blocks are joined in row order, so the list is the
   // same for any thread count.
@@ -62,19 +113,32 @@ void buildPairList(const std::vector<Vec3>& position, const std::vector<double>&
     const int t = omp_get_thread_num();
     const int begin = static_cast<int>(std::int64_t(n) * t / nt), end = static_cast<int>(std::int64_t(n) * (t + 1) / nt);
     std::vector<int>& mine = block_partners[t];
+    std::vector<std::int64_t> range[3];
     for (int i = begin; i < end; ++i) {
       const std::size_t row_begin = mine.size();
-      const Vec3& p = position[i];
-      const std::int64_t cx = cellCoord(p, 0), cy = cellCoord(p, 1), cz = cellCoord(p, 2);
-      for (std::int64_t z = std::max<std::int64_t>(0, cz - 1); z <= std::min(dims[2] - 1, cz + 1); ++z)
-        for (std::int64_t y = std::max<std::int64_t>(0, cy - 1); y <= std::min(dims[1] - 1, cy + 1); ++y)
-          for (std::int64_t x = std::max<std::int64_t>(0, cx - 1); x <= std::min(dims[0] - 1, cx + 1); ++x) {
-            const std::int64_t c = (z * dims[1] + y) * dims[0] + x;
-            for (int s = cell_start[c]; s < cell_start[c + 1]; ++s) {
+      const Vec3& p = binned[i];
+      // The (up to) 27 cells around sphere i, wrapped along periodic axes, each once.
+      for (int k = 0; k < 3; ++k) {
+        range[k].clear();
+        const std::int64_t c = cellCoord(p, k);
+        for (std::int64_t d = -1; d <= 1; ++d) {
+          std::int64_t m = c + d;
+          if (periodicity.periodic[k])
+            m = (m + dims[k]) % dims[k];
+          else if (m < 0 || m >= dims[k])
+            continue;
+          if (std::find(range[k].begin(), range[k].end(), m) == range[k].end()) range[k].push_back(m);
+        }
+      }
+      for (std::int64_t z : range[2])
+        for (std::int64_t y : range[1])
+          for (std::int64_t x : range[0]) {
+            const auto [first, last] = cellSpan(CellKey{z, y, x});
+            for (int s = first; s < last; ++s) {
               const int j = sorted[s];
               if (j <= i || owner[j] == owner[i]) continue;
               const double reach = radius[i] + radius[j] + skin;
-              if ((position[j] - p).squaredNorm() < reach * reach) mine.push_back(j);
+              if (periodicity.minimumImage(position[j] - position[i]).squaredNorm() < reach * reach) mine.push_back(j);
             }
           }
       std::sort(mine.begin() + row_begin, mine.end());

@@ -15,7 +15,13 @@ Simulation::Simulation(const SimulationSettings& settings) : s_(std::make_unique
   s_->settings = settings;
   s_->particle_pair = pairParameters(settings.material, settings.material);
   s_->wall_pair = pairParameters(settings.material, settings.wall_material);
+  s_->particle_pair.coulomb_on_total_normal = s_->wall_pair.coulomb_on_total_normal =
+      settings.coulomb_limit == CoulombLimit::Total;
   s_->threads = settings.threads > 0 ? settings.threads : omp_get_num_procs();
+  s_->periodicity = settings.periodicity;
+  for (int k = 0; k < 3; ++k)
+    if (settings.periodicity.periodic[k] && !(settings.periodicity.length[k] > 0))
+      throw std::invalid_argument("periodic length must be > 0");
 }
 
 Simulation::~Simulation() = default;
@@ -56,24 +62,60 @@ int Simulation::addBody(const BodyInit& body) {
   }
   s.sphere_begin.push_back(s.sphereCount());
   const double r_min = *std::min_element(s.s_radius.begin(), s.s_radius.end());
+  const double r_max = *std::max_element(s.s_radius.begin(), s.s_radius.end());
   s.skin_length = s.settings.skin * r_min;
+  for (int k = 0; k < 3; ++k)
+    if (s.periodicity.periodic[k] && s.periodicity.length[k] < 2 * (2 * r_max + s.skin_length))
+      throw std::invalid_argument("periodic length shorter than twice the contact range");
   setBodyState(b, body.position, body.orientation, body.velocity, body.angular_velocity);
   return b;
 }
 
-int Simulation::addWall(const PlaneWall& wall) {
-  PlaneWall w = wall;
-  if (!(w.normal.norm() > 0)) throw std::invalid_argument("wall normal must not be zero");
-  w.normal.normalize();
-  if (w.motion.amplitude != 0) {
-    if (!(w.motion.axis.norm() > 0)) throw std::invalid_argument("wall motion axis must not be zero");
-    w.motion.axis.normalize();
+namespace {
+SinusoidalMotion checkedMotion(SinusoidalMotion m) {
+  if (m.amplitude != 0) {
+    if (!(m.axis.norm() > 0)) throw std::invalid_argument("wall motion axis must not be zero");
+    m.axis.normalize();
   }
+  return m;
+}
+}  // namespace
+
+int Simulation::addWall(const PlaneWall& wall) {
+  if (!(wall.normal.norm() > 0)) throw std::invalid_argument("wall normal must not be zero");
+  WallGeometry w;
+  w.point = wall.point;
+  w.direction = wall.normal.normalized();
+  w.motion = checkedMotion(wall.motion);
   s_->walls.push_back(w);
   s_->list_current = false;
   s_->forces_current = false;
   return static_cast<int>(s_->walls.size()) - 1;
 }
+
+int Simulation::addWall(const CylinderWall& wall) {
+  if (!(wall.axis.norm() > 0)) throw std::invalid_argument("cylinder axis must not be zero");
+  if (!(wall.radius > 0)) throw std::invalid_argument("cylinder radius must be > 0");
+  WallGeometry w;
+  w.cylinder = true;
+  w.point = wall.point;
+  w.direction = wall.axis.normalized();
+  w.radius = wall.radius;
+  w.motion = checkedMotion(wall.motion);
+  s_->walls.push_back(w);
+  s_->list_current = false;
+  s_->forces_current = false;
+  return static_cast<int>(s_->walls.size()) - 1;
+}
+
+void Simulation::setContainerMotion(const ContainerMotion& motion) {
+  ContainerMotion m = motion;
+  for (SinusoidalMotion& term : m.terms) term = checkedMotion(term);
+  s_->container = m;
+  s_->forces_current = false;
+}
+
+const ContainerMotion& Simulation::containerMotion() const { return s_->container; }
 
 void Simulation::setBodyState(int b, const Vec3& position, const Quat& orientation, const Vec3& velocity,
                               const Vec3& angular_velocity) {
@@ -109,11 +151,7 @@ Vec3 Simulation::angularMomentum(int b) const { return s_->q.at(b) * s_->L_body[
 Vec3 Simulation::contactForce(int b) const { return s_->F_contact.at(b); }
 Vec3 Simulation::contactTorque(int b) const { return s_->T.at(b); }
 
-PlaneWall Simulation::wallAt(int k, double t) const {
-  PlaneWall w = s_->walls.at(k);
-  w.point += w.motion.displacement(t);
-  return w;
-}
+Vec3 Simulation::wallDisplacement(int k, double t) const { return s_->wallDisplacement(k, t); }
 
 double Simulation::kineticEnergy() const {
   const State& s = *s_;
@@ -141,7 +179,7 @@ std::vector<ContactRecord> Simulation::contacts() const {
     c.body_j = s.s_body[j];
     c.sphere_i = s.s_element[i];
     c.sphere_j = s.s_element[j];
-    c.normal = (s.s_pos[j] - s.s_pos[i]).normalized();
+    c.normal = s.periodicity.minimumImage(s.s_pos[j] - s.s_pos[i]).normalized();
     c.overlap = s.pair_out[p].overlap;
     c.point = s.s_pos[i] + (s.s_radius[i] - 0.5 * c.overlap) * c.normal;
     c.force = s.pair_out[p].force_i;
@@ -154,8 +192,7 @@ std::vector<ContactRecord> Simulation::contacts() const {
     c.body_i = s.s_body[i];
     c.body_j = -1 - s.wc_wall[k];
     c.sphere_i = s.s_element[i];
-    c.normal = -s.walls[s.wc_wall[k]].normal;
-    c.overlap = s.wc_out[k].overlap;
+    c.overlap = s.walls[s.wc_wall[k]].overlap(s.wallDisplacement(s.wc_wall[k], s.time), s.s_pos[i], s.s_radius[i], c.normal);
     c.point = s.s_pos[i] + (s.s_radius[i] - 0.5 * c.overlap) * c.normal;
     c.force = s.wc_out[k].force_i;
     out.push_back(c);
@@ -168,22 +205,96 @@ Simulation::Overlap Simulation::largestOverlap() {
   updateSpheres(s);
   Overlap worst;
   PairList touching;
-  buildPairList(s.s_pos, s.s_radius, s.s_body, 0.0, s.threads, touching);
+  buildPairList(s.s_pos, s.s_radius, s.s_body, 0.0, s.threads, touching, s.periodicity);
   for (int i = 0; i + 1 < static_cast<int>(touching.row_start.size()); ++i)
     for (int p = touching.row_start[i]; p < touching.row_start[i + 1]; ++p) {
       const int j = touching.partner[p];
-      const double overlap = s.s_radius[i] + s.s_radius[j] - (s.s_pos[j] - s.s_pos[i]).norm();
+      const double overlap = s.s_radius[i] + s.s_radius[j] - s.periodicity.minimumImage(s.s_pos[j] - s.s_pos[i]).norm();
       const double fraction = overlap / std::min(s.s_radius[i], s.s_radius[j]);
       if (fraction > worst.fraction) worst = {fraction, s.s_body[i], s.s_body[j]};
     }
   for (int k = 0; k < wallCount(); ++k) {
-    const PlaneWall w = wallAt(k, s.time);
+    const Vec3 shift = s.wallDisplacement(k, s.time);
     for (int i = 0; i < s.sphereCount(); ++i) {
-      const double fraction = (s.s_radius[i] - (s.s_pos[i] - w.point).dot(w.normal)) / s.s_radius[i];
+      Vec3 normal;
+      const double fraction = s.walls[k].overlap(shift, s.s_pos[i], s.s_radius[i], normal) / s.s_radius[i];
       if (fraction > worst.fraction) worst = {fraction, s.s_body[i], -1 - k};
     }
   }
   return worst;
+}
+
+}  // namespace cubepack
+
+namespace cubepack {
+
+Simulation::DynamicState Simulation::dynamicState() const {
+  const State& s = *s_;
+  DynamicState d;
+  d.time = s.time;
+  d.step = s.step;
+  d.stats = s.stats;
+  d.x = s.x;
+  d.v = s.v;
+  d.L_body = s.L_body;
+  d.F = s.F;
+  d.T = s.T;
+  d.F_contact = s.F_contact;
+  d.q = s.q;
+  d.forces_current = s.forces_current;
+  for (std::size_t p = 0; p < s.pair_history.size(); ++p)
+    if (!s.pair_history[p].isZero()) {
+      d.pair_sphere_i.push_back(s.pair_i[p]);
+      d.pair_sphere_j.push_back(s.pairs.partner[p]);
+      d.pair_history.push_back(s.pair_history[p]);
+    }
+  for (std::size_t c = 0; c < s.wc_history.size(); ++c)
+    if (!s.wc_history[c].isZero()) {
+      d.wall_sphere.push_back(s.wc_sphere[c]);
+      d.wall_index.push_back(s.wc_wall[c]);
+      d.wall_history.push_back(s.wc_history[c]);
+    }
+  return d;
+}
+
+void Simulation::restoreDynamicState(const DynamicState& d) {
+  State& s = *s_;
+  const std::size_t n = s.x.size();
+  if (d.x.size() != n || d.v.size() != n || d.q.size() != n || d.L_body.size() != n || d.F.size() != n ||
+      d.T.size() != n || d.F_contact.size() != n)
+    throw std::invalid_argument("checkpoint does not match the job's bodies");
+  s.time = d.time;
+  s.step = d.step;
+  s.stats = d.stats;
+  s.x = d.x;
+  s.v = d.v;
+  s.L_body = d.L_body;
+  s.F = d.F;
+  s.T = d.T;
+  s.F_contact = d.F_contact;
+  s.q = d.q;
+  // The saved contacts become the current lists, so the next rebuild carries their history over; the step
+  // after a restore always rebuilds, which changes nothing but the rebuild count.
+  const int spheres = s.sphereCount();
+  s.pairs.row_start.assign(spheres + 1, 0);
+  s.pairs.partner = d.pair_sphere_j;
+  for (int i : d.pair_sphere_i) {
+    if (i < 0 || i >= spheres) throw std::invalid_argument("checkpoint contact refers to an unknown sphere");
+    ++s.pairs.row_start[i + 1];
+  }
+  for (int i = 0; i < spheres; ++i) s.pairs.row_start[i + 1] += s.pairs.row_start[i];
+  s.pair_i = d.pair_sphere_i;
+  s.pair_history = d.pair_history;
+  s.pair_out.assign(s.pair_i.size(), ContactOutput{});
+  s.wc_sphere = d.wall_sphere;
+  s.wc_wall = d.wall_index;
+  s.wc_history = d.wall_history;
+  s.wc_out.assign(s.wc_sphere.size(), ContactOutput{});
+  s.incident_start.clear();
+  s.incident.clear();
+  updateSpheres(s);
+  s.list_current = false;
+  s.forces_current = d.forces_current;
 }
 
 }  // namespace cubepack

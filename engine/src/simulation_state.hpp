@@ -15,6 +15,32 @@ struct ContactOutput {
   double overlap = 0;            ///< > 0 while touching (m)
 };
 
+/// A wall of either kind, as the contact stages see it.
+struct WallGeometry {
+  bool cylinder = false;       ///< false: plane (point, direction = normal); true: inside of a cylinder
+  Vec3 point = Vec3::Zero();   ///< at rest (m)
+  Vec3 direction = Vec3::UnitZ();  ///< plane normal into the particle side, or cylinder axis (-)
+  double radius = 0;           ///< cylinder radius (m)
+  SinusoidalMotion motion;     ///< the wall's own motion
+
+  /// Overlap of a sphere (centre c, radius r) with the wall moved by `shift`; `normal` from sphere to wall.
+  double overlap(const Vec3& shift, const Vec3& c, double r, Vec3& normal) const {
+    const Vec3 rel = c - point - shift;
+    if (!cylinder) {
+      normal = -direction;
+      return r - rel.dot(direction);
+    }
+    const Vec3 radial = rel - rel.dot(direction) * direction;
+    const double rho = radial.norm();
+    normal = rho > 0 ? Vec3(radial / rho) : Vec3(direction.unitOrthogonal());
+    return r + rho - radius;
+  }
+  /// How far a displacement moves the wall towards the particles (m).
+  double approach(const Vec3& displacement) const {
+    return cylinder ? (displacement - displacement.dot(direction) * direction).norm() : std::abs(displacement.dot(direction));
+  }
+};
+
 struct Simulation::State {
   SimulationSettings settings;
   PairParameters particle_pair;  ///< particle-particle law parameters
@@ -52,8 +78,10 @@ struct Simulation::State {
   double max_moved = 0;             ///< largest sphere displacement since the lists were built (m)
 
   // Walls.
-  std::vector<PlaneWall> walls;
-  std::vector<double> wall_offset_at_build;  ///< normal displacement of each wall when the lists were built
+  std::vector<WallGeometry> walls;
+  ContainerMotion container;                 ///< moves every wall
+  std::vector<Vec3> wall_shift_at_build;     ///< displacement of each wall when the lists were built
+  Periodicity periodicity;
 
   // Sphere-sphere candidate pairs (within the skin) with their tangential history and outputs.
   PairList pairs;
@@ -72,14 +100,14 @@ struct Simulation::State {
 
   int bodyCount() const { return static_cast<int>(x.size()); }
   int sphereCount() const { return static_cast<int>(s_body.size()); }
-  Vec3 wallDisplacement(int k, double t) const { return walls[k].motion.displacement(t); }
-  Vec3 wallVelocity(int k, double t) const { return walls[k].motion.velocity(t); }
+  Vec3 wallDisplacement(int k, double t) const { return walls[k].motion.displacement(t) + container.displacement(t); }
+  Vec3 wallVelocity(int k, double t) const { return walls[k].motion.velocity(t) + container.velocity(t); }
 };
 
 // Stages of the time step (docs/step.md), each in its own file.
 void updateSpheres(Simulation::State& s);           // sphere world positions, body angular velocities, max_moved
 bool listsNeedRebuild(const Simulation::State& s);  // has any gap closed by more than the skin?
-void rebuildContactLists(Simulation::State& s);     // new candidate lists, history carried over
+void rebuildContactLists(Simulation::State& s);     // wrap periodic bodies, new candidate lists, history carried over
 void computeForces(Simulation::State& s);           // contact laws, then per-body sums with gravity
 void kickHalf(Simulation::State& s, double dt);     // v += F/m dt/2, L += T dt/2
 void drift(Simulation::State& s, double dt);        // x += v dt, free-rotor rotation of q and L_body

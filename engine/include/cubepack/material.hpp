@@ -25,6 +25,13 @@ struct PairParameters {
   double mu_r = 0;     ///< rolling friction (-)
   double c_n = 0;      ///< normal damping coefficient (-)
   double c_t = 0;      ///< tangential damping coefficient (-)
+  bool coulomb_on_total_normal = false;  ///< Coulomb limit mu_s times the total normal force instead of |F_cn|
+};
+
+/// What the Coulomb limit of sliding friction is taken on.
+enum class CoulombLimit {
+  Elastic,  ///< mu_s |F_cn|, the Hertz part alone (the paper's form, PHYSICS.md §2)
+  Total,    ///< mu_s times the total normal force with its damping, as rigid-body impact theory has it
 };
 
 /// Pair parameters of two materials. Friction and damping come from `second`: for a particle-wall pair pass

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cubepack/material.hpp"
+#include "cubepack/neighbor_grid.hpp"
 #include "cubepack/shape.hpp"
 #include "cubepack/wall.hpp"
 
@@ -19,6 +20,8 @@ struct SimulationSettings {
   double time_step = 1e-5;                ///< (s)
   double skin = 0.25;                     ///< Verlet skin as a fraction of the smallest element radius (-)
   int threads = 0;                        ///< OpenMP threads; 0: all cores
+  Periodicity periodicity;                ///< periodic axes (a periodic floor bed: x and y)
+  CoulombLimit coulomb_limit = CoulombLimit::Elastic;  ///< what sliding friction is limited by
 };
 
 /// How a body starts.
@@ -68,6 +71,10 @@ class Simulation {
   int addShape(const ShapeTemplate& shape);
   int addBody(const BodyInit& body);
   int addWall(const PlaneWall& wall);
+  int addWall(const CylinderWall& wall);
+  /// Move every wall with the container (on top of each wall's own motion).
+  void setContainerMotion(const ContainerMotion& motion);
+  const ContainerMotion& containerMotion() const;
 
   /// Advance by one time step (velocity Verlet; see docs/step.md). Throws SimulationError on a non-finite state.
   void step();
@@ -91,7 +98,7 @@ class Simulation {
   Vec3 angularMomentum(int body) const;        ///< about the body's centre, world frame
   Vec3 contactForce(int body) const;           ///< total contact force in the last step (N)
   Vec3 contactTorque(int body) const;          ///< total contact torque about the centre in the last step (N m)
-  PlaneWall wallAt(int wall, double t) const;  ///< the wall's plane at time t (moved by its motion)
+  Vec3 wallDisplacement(int wall, double t) const;  ///< the wall's displacement from rest at time t (m)
 
   double kineticEnergy() const;                ///< translational + rotational (J)
   double potentialEnergy() const;              ///< gravitational, -m g.x summed (J)
@@ -104,7 +111,24 @@ class Simulation {
   struct Overlap { double fraction = 0; int body_i = -1; int body_j = -1; };
   Overlap largestOverlap();
 
-  /// Replace a body's state (used by restarts and scenario set-up).
+  /// Everything that evolves, for checkpoints: restoring it into a Simulation set up with the same shapes,
+  /// bodies and walls continues the run bit for bit.
+  struct DynamicState {
+    double time = 0;
+    long step = 0;
+    StepStats stats;
+    std::vector<Vec3> x, v, L_body, F, T, F_contact;
+    std::vector<Quat> q;
+    std::vector<int> pair_sphere_i, pair_sphere_j;  ///< contacts with tangential history (sphere indices)
+    std::vector<Vec3> pair_history;
+    std::vector<int> wall_sphere, wall_index;
+    std::vector<Vec3> wall_history;
+    bool forces_current = false;
+  };
+  DynamicState dynamicState() const;
+  void restoreDynamicState(const DynamicState& state);
+
+  /// Replace a body's state (used by scenario set-up).
   void setBodyState(int body, const Vec3& position, const Quat& orientation, const Vec3& velocity,
                     const Vec3& angular_velocity);
 

@@ -1,0 +1,33 @@
+#pragma once
+// Radial distribution function g(r) of body centres in the sampling region (PHYSICS.md §6), normalised by the
+// ideal-gas count in each shell.
+#include <vector>
+
+#include "cubepack/analysis/sampling_region.hpp"
+#include "cubepack/snapshot.hpp"
+
+namespace cubepack::analysis {
+
+struct RdfSettings {
+  double r_max = 3;         ///< largest distance, in units of the length a (-)
+  double bin_width = 0.05;  ///< shell width (a)
+};
+
+struct RadialDistribution {
+  std::vector<double> r;        ///< shell mid radii (m)
+  std::vector<double> g;        ///< g(r) (-)
+  std::vector<double> g_error;  ///< standard error of g from the pair counts (-)
+  std::vector<long> counts;     ///< reference-neighbour pairs in each shell (-)
+  double bin_width = 0;         ///< (m)
+  int region_bodies = 0;        ///< centres in the region (-)
+  int reference_bodies = 0;     ///< centres in the region shrunk by r_max: the references (-)
+  double number_density = 0;    ///< (region_bodies - 1) / region volume (1/m^3)
+};
+
+/// References are the centres at least r_max inside the region; neighbours are all other centres (periodic
+/// images included), which within r_max of a reference all lie in the region. g = counts / (references x
+/// number density x shell volume), which for uniformly placed centres has expectation 1 in every shell.
+[[nodiscard]] RadialDistribution radialDistribution(const Snapshot& snapshot, const SamplingRegion& region, double a,
+                                                    const RdfSettings& settings = {}, int threads = 0);
+
+}  // namespace cubepack::analysis

@@ -1,0 +1,100 @@
+#include "cubepack/analysis/packing_density.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "cubepack/analysis/body_geometry.hpp"
+#include "cubepack/analysis/body_grid.hpp"
+#include "cubepack/analysis/container_frame.hpp"
+
+namespace cubepack::analysis {
+
+namespace {
+
+// SplitMix64: a small counter-based generator, so that every chunk of samples has its own stream fixed by the
+// seed and the chunk index, whatever thread draws it.
+struct SplitMix {
+  std::uint64_t state;
+  std::uint64_t next() {
+    std::uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  // [0, 1)
+};
+
+constexpr long kChunk = 4096;
+
+}  // namespace
+
+PackingDensity packingDensity(const Snapshot& snapshot, const SamplingRegion& region, const DensitySettings& settings,
+                              int threads) {
+  PackingDensity result;
+  result.region_volume = region.volume();
+  if (region.empty() || settings.samples <= 0) {
+    result.solid = result.envelope = std::numeric_limits<double>::quiet_NaN();
+    return result;
+  }
+  const std::vector<ShapeGeometry> shapes = shapeGeometries(snapshot);
+  const std::vector<PlacedBody> bodies = placeBodies(snapshot, shapes, region.lo, region.hi);
+  double reach = 0;
+  for (const PlacedBody& b : bodies) reach = std::max(reach, b.shape->reach);
+  // Cells about a body's reach wide: a body is listed in at most 27 and a cell holds a few bodies, so each
+  // sample costs O(1) and the whole O(samples + N).
+  const double cell = std::max(reach, 1e-3 * (region.hi - region.lo).maxCoeff());
+  const BodyGrid grid(bodies, region.lo, region.hi, Vec3::Constant(cell));
+
+  const long n = settings.samples;
+  const long chunks = (n + kChunk - 1) / kChunk;
+  const bool cylinder = region.shape == SamplingRegion::Shape::Cylinder;
+  long in_solid = 0, in_envelope = 0;
+#pragma omp parallel for num_threads(threads > 0 ? threads : omp_get_max_threads()) schedule(static) \
+    reduction(+ : in_solid, in_envelope)
+  for (long c = 0; c < chunks; ++c) {
+    SplitMix rng{settings.seed * 0x2545f4914f6cdd1dULL + static_cast<std::uint64_t>(c) * 0x9e3779b97f4a7c15ULL};
+    rng.next();
+    const long end = std::min(n, (c + 1) * kChunk);
+    for (long s = c * kChunk; s < end; ++s) {
+      Vec3 p;
+      if (cylinder) {
+        // Uniform on the disc: r = R sqrt(u) has the area density.
+        const double rho = region.radius * std::sqrt(rng.uniform()), phi = 2 * kPi * rng.uniform();
+        p = Vec3(region.centre_x + rho * std::cos(phi), region.centre_y + rho * std::sin(phi), 0);
+      } else {
+        p.x() = region.lo.x() + (region.hi.x() - region.lo.x()) * rng.uniform();
+        p.y() = region.lo.y() + (region.hi.y() - region.lo.y()) * rng.uniform();
+      }
+      p.z() = region.lo.z() + (region.hi.z() - region.lo.z()) * rng.uniform();
+      bool solid = false, envelope = false;
+      for (int e : grid.candidates(p)) {
+        const PlacedBody& b = bodies[e];
+        if ((p - b.centre).squaredNorm() > b.shape->reach * b.shape->reach) continue;
+        if (!solid) solid = b.insideSolid(p);
+        if (!envelope) envelope = b.insideEnvelope(p);
+        if (solid && envelope) break;
+      }
+      in_solid += solid;
+      in_envelope += envelope;
+    }
+  }
+  result.samples = n;
+  result.solid = static_cast<double>(in_solid) / n;
+  result.envelope = static_cast<double>(in_envelope) / n;
+  result.solid_error = std::sqrt(result.solid * (1 - result.solid) / n);
+  result.envelope_error = std::sqrt(result.envelope * (1 - result.envelope) / n);
+  return result;
+}
+
+double wholeBedDensity(const Snapshot& snapshot, double bed_height) {
+  const std::vector<ShapeGeometry> shapes = shapeGeometries(snapshot);
+  double volume = 0;
+  for (int s : snapshot.shape) volume += shapes.at(s).volume;
+  const double bed = containerFrame(snapshot).area() * bed_height;
+  return bed > 0 ? volume / bed : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace cubepack::analysis
