@@ -55,8 +55,9 @@ PackingDensity packingDensity(const Snapshot& snapshot, const SamplingRegion& re
 #pragma omp parallel for num_threads(threads > 0 ? threads : omp_get_max_threads()) schedule(static) \
     reduction(+ : in_solid, in_envelope)
   for (long c = 0; c < chunks; ++c) {
-    SplitMix rng{settings.seed * 0x2545f4914f6cdd1dULL + static_cast<std::uint64_t>(c) * 0x9e3779b97f4a7c15ULL};
-    rng.next();
+    // The chunk's stream starts at a hash of (seed, chunk), far from every other chunk's in the 2^64 cycle.
+    SplitMix mix{settings.seed};
+    SplitMix rng{mix.next() ^ SplitMix{static_cast<std::uint64_t>(c)}.next()};
     const long end = std::min(n, (c + 1) * kChunk);
     for (long s = c * kChunk; s < end; ++s) {
       Vec3 p;

@@ -16,7 +16,8 @@ struct RdfSettings {
 struct RadialDistribution {
   std::vector<double> r;        ///< shell mid radii (m)
   std::vector<double> g;        ///< g(r) (-)
-  std::vector<double> g_error;  ///< standard error of g from the pair counts (-)
+  std::vector<double> g_error;  ///< pair-count error of each shell (-); excludes the fluctuation common to all shells
+                                ///< from the density about the references (~1/sqrt(reference_bodies) relative)
   std::vector<long> counts;     ///< reference-neighbour pairs in each shell (-)
   double bin_width = 0;         ///< (m)
   int region_bodies = 0;        ///< centres in the region (-)
