@@ -15,6 +15,7 @@ add_library(cubepack_engine
   src/contact_forces.cpp
   src/random_insertion.cpp
   src/snapshot.cpp
+  src/vibrated_packing.cpp
   ${CUBEPACK_ANALYSIS_SOURCES}
 )
 target_include_directories(cubepack_engine PUBLIC include PRIVATE src)

@@ -64,7 +64,10 @@ std::vector<BodyInit> randomInsertion(const ShapeTemplate& shape, int shape_id, 
   // Bodies go in slab by slab, each slab one bounding diameter tall; accepted bodies are kept in a hash grid
   // of bounding-diameter cells, so each trial looks at a few neighbours only.
   const double slab = 2 * radius;
-  const int per_slab = std::max(1, int(region.fill_fraction * size.x() * size.y() * slab / body_volume));
+  const bool round = region.cylinder_radius > 0;
+  const Vec3 axis_centre = 0.5 * (region.lo + region.hi);
+  const double section = round ? kPi * region.cylinder_radius * region.cylinder_radius : size.x() * size.y();
+  const int per_slab = std::max(1, int(region.fill_fraction * section * slab / body_volume));
   const double cell = 2 * radius;
   std::unordered_map<long long, std::vector<int>> grid;
   auto key = [&](long long i, long long j, long long k) { return (k * 4096 + j) * 4096 + i; };
@@ -91,6 +94,9 @@ std::vector<BodyInit> randomInsertion(const ShapeTemplate& shape, int shape_id, 
       if (lo.x() > hi.x() || lo.y() > hi.y()) continue;
       s.centre = Vec3(lo.x() + u(rng) * (hi.x() - lo.x()), lo.y() + u(rng) * (hi.y() - lo.y()),
                       lo.z() + u(rng) * (hi.z() - lo.z()));
+      if (round && std::hypot(s.centre.x() - axis_centre.x(), s.centre.y() - axis_centre.y()) +
+                           std::hypot(extent.x(), extent.y()) > region.cylinder_radius)
+        continue;
       const long long ci = cellOf(s.centre, 0), cj = cellOf(s.centre, 1), ck = cellOf(s.centre, 2);
       bool free = true;
       for (long long k = ck - 1; k <= ck + 1 && free; ++k)

@@ -13,6 +13,8 @@ struct InsertionRegion {
   Vec3 lo = Vec3::Zero();        ///< lower corner (m); bodies lie wholly inside
   Vec3 hi = Vec3::Zero();        ///< upper corner in x and y (m); z grows as needed
   double fill_fraction = 0.25;   ///< solid fraction aimed at in the region (-)
+  double cylinder_radius = 0;    ///< > 0: only the cylinder of this radius about the z axis through the
+                                 ///< centre of lo..hi (m)
 };
 
 /// A uniformly random rotation (Shoemake's method).

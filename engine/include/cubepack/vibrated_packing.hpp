@@ -1,0 +1,122 @@
+#pragma once
+// The vibrated-packing protocol (PHYSICS.md §5): pour -> vibrate -> relax, with a progress record every few
+// steps. Knows nothing of files: the job runner writes what it reports.
+#include <array>
+#include <cstdint>
+#include <optional>
+
+#include "cubepack/analysis/packing_analysis.hpp"
+#include "cubepack/container.hpp"
+#include "cubepack/shape.hpp"
+#include "cubepack/simulation.hpp"
+#include "cubepack/snapshot.hpp"
+
+namespace cubepack {
+
+/// When a bed counts as settled: the mean kinetic energy per particle below `energy` x m g a, and at least
+/// `min_time` in the phase; at `max_time` the phase ends regardless (and says so).
+struct SettleCriterion {
+  double energy = 1e-6;    ///< kinetic energy per particle / (m g a) (-)
+  double min_time = 0.2;   ///< (s)
+  double max_time = 20;    ///< (s)
+};
+
+struct PourSettings {
+  double fill_fraction = 0.25;   ///< solid fraction of the insertion region (-)
+  double floor_gap = 0.5;        ///< lowest insertion height above the floor, in particle sizes a (-)
+  double drop_speed = 0;         ///< initial downward speed of the inserted particles (m/s)
+  SettleCriterion settle;
+};
+
+enum class VibrationAxis { X, Y, Z, XYZ };
+
+struct VibrationSettings {
+  VibrationAxis axis = VibrationAxis::Z;
+  double frequency = 50;         ///< f (Hz)
+  double amplitude = 0;          ///< A (m); the job gives two of A, f, gamma and the third follows
+  double gamma = 2;              ///< intensity A (2 pi f)^2 / g (-)
+  double cycles = 100;           ///< vibration time in periods 1/f (-)
+  std::array<double, 3> phases{0, 2.0943951023931953, 4.1887902047863905};  ///< of x, y, z for XYZ (rad)
+};
+
+struct PackingJob {
+  ShapeSpec particle;                        ///< the particle shape
+  MassModel mass_model = MassModel::Union;
+  int count = 500;                           ///< particles (-)
+  ContainerSpec container;
+  PourSettings pour;
+  VibrationSettings vibration;
+  SettleCriterion relax{1e-6, 0.1, 20};
+  SimulationSettings simulation;             ///< materials, gravity, time step (fixed here), threads
+  std::uint64_t seed = 1;                    ///< insertion positions and orientations
+  long progress_every = 0;                   ///< steps between progress records; 0: ten per vibration cycle
+  long probe_samples = 20000;                ///< density sample points of a progress record (-)
+};
+
+enum class Phase { Pour, Vibrate, Relax, Done };
+[[nodiscard]] const char* phaseName(Phase phase);
+
+/// One progress record (PHYSICS.md §6).
+struct ProgressRecord {
+  long step = 0;
+  double time = 0;                   ///< (s)
+  Phase phase = Phase::Pour;
+  double density = 0;                ///< true-cube solid fraction of the sampling region (-)
+  double density_error = 0;          ///< its standard error (-)
+  double mean_cn = 0;                ///< mean coordination number in the sampling region (-)
+  double kinetic_energy = 0;         ///< total (J)
+  double bed_height = 0;             ///< above the floor (m)
+  Vec3 container_displacement = Vec3::Zero();  ///< (m)
+};
+
+/// What a checkpoint holds besides the simulation's dynamic state.
+struct ProtocolState {
+  Phase phase = Phase::Pour;
+  double phase_start = 0;            ///< time the current phase began (s)
+  double vibration_start = -1;       ///< time the container began to move (s); < 0 before
+  double vibration_end = -1;         ///< time it stops (s)
+  bool settle_timed_out = false;     ///< a phase ended at its max_time, not settled
+};
+
+class VibratedPacking {
+ public:
+  /// Builds the container and inserts the particles; throws std::invalid_argument on an impossible job.
+  explicit VibratedPacking(const PackingJob& job);
+
+  /// Run to the next progress record: `progress_every` steps, or fewer when the phase changes. The record
+  /// of a phase change is taken at the first step of the new phase.
+  ProgressRecord advance();
+  /// Measure the current state.
+  ProgressRecord probe() const;
+
+  Phase phase() const { return state_.phase; }
+  bool done() const { return state_.phase == Phase::Done; }
+  const PackingJob& job() const { return job_; }
+  const Simulation& simulation() const { return sim_; }
+  const ShapeTemplate& particle() const { return sim_.shape(0); }
+  long progressEvery() const { return progress_every_; }
+  Snapshot snapshot() const;
+  analysis::PackingAnalysis analyze(const analysis::AnalysisSettings& settings) const;
+
+  ProtocolState protocolState() const { return state_; }
+  void restore(const ProtocolState& protocol, const Simulation::DynamicState& dynamics);
+
+ private:
+  void enterPhase(Phase next);
+  void applyContainerMotion();
+  bool settled(const SettleCriterion& c) const;
+
+  PackingJob job_;
+  Simulation sim_;
+  ProtocolState state_;
+  long progress_every_ = 1;
+  double length_scale_ = 0;
+};
+
+/// Fill in the third of amplitude, frequency and gamma (given two) and check them; throws std::invalid_argument.
+void resolveVibration(VibrationSettings& v, double g, bool amplitude_given, bool frequency_given, bool gamma_given);
+
+/// The largest speed a pour and vibration reach, for the automatic time step (m/s).
+[[nodiscard]] double pourMaxSpeed(const PackingJob& job, double insertion_height);
+
+}  // namespace cubepack

@@ -1,0 +1,214 @@
+#include "cubepack/vibrated_packing.hpp"
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "cubepack/random_insertion.hpp"
+
+namespace cubepack {
+
+const char* phaseName(Phase phase) {
+  switch (phase) {
+    case Phase::Pour: return "pour";
+    case Phase::Vibrate: return "vibrate";
+    case Phase::Relax: return "relax";
+    case Phase::Done: return "done";
+  }
+  return "?";
+}
+
+void resolveVibration(VibrationSettings& v, double g, bool amplitude_given, bool frequency_given, bool gamma_given) {
+  const int given = int(amplitude_given) + int(frequency_given) + int(gamma_given);
+  if (given != 2) throw std::invalid_argument("vibration: give exactly two of amplitude, frequency and gamma");
+  if (!(g > 0)) throw std::invalid_argument("vibration: gravity must not be zero");
+  if (!frequency_given) {
+    if (!(v.amplitude > 0)) throw std::invalid_argument("vibration.amplitude: must be > 0 to find the frequency");
+    v.frequency = std::sqrt(v.gamma * g / v.amplitude) / (2 * kPi);
+  }
+  const double omega = 2 * kPi * v.frequency;
+  if (!amplitude_given) v.amplitude = v.gamma * g / (omega * omega);
+  if (!gamma_given) v.gamma = v.amplitude * omega * omega / g;
+}
+
+double pourMaxSpeed(const PackingJob& job, double insertion_height) {
+  const double g = job.simulation.gravity.norm();
+  const double fall = std::sqrt(job.pour.drop_speed * job.pour.drop_speed + 2 * g * std::max(0.0, insertion_height));
+  const double shake = job.vibration.amplitude * 2 * kPi * job.vibration.frequency;
+  return fall + 2 * shake;
+}
+
+namespace {
+
+// The particle size a: the cube's edge, or the bounding diameter of other shapes.
+double lengthScale(const ShapeTemplate& t) {
+  const auto type = t.spec.type;
+  if (type == ShapeSpec::Type::Cube || type == ShapeSpec::Type::Cuboid) return t.spec.sides.maxCoeff();
+  return 2 * t.bounding_radius;
+}
+
+Simulation buildSimulation(PackingJob& job) {
+  if (job.count < 1) throw std::invalid_argument("particle.count: must be >= 1");
+  const ShapeTemplate shape = makeTemplate(job.particle, job.simulation.material.density, job.mass_model);
+  const double a = lengthScale(shape);
+  const ContainerSpec& c = job.container;
+
+  InsertionRegion region;
+  if (c.type == ContainerSpec::Type::Cylinder) {
+    region.lo = Vec3(-c.diameter / 2, -c.diameter / 2, 0);
+    region.hi = Vec3(c.diameter / 2, c.diameter / 2, 0);
+    region.cylinder_radius = c.diameter / 2;
+  } else {
+    region.lo = Vec3(-c.width / 2, -c.depth / 2, 0);
+    region.hi = Vec3(c.width / 2, c.depth / 2, 0);
+  }
+  region.lo.z() = region.hi.z() = c.floor_z + job.pour.floor_gap * a;
+  region.fill_fraction = job.pour.fill_fraction;
+  std::mt19937_64 rng(job.seed);
+  const std::vector<BodyInit> bodies = randomInsertion(shape, 0, job.count, region, rng);
+  double top = c.floor_z;
+  for (const BodyInit& b : bodies) top = std::max(top, b.position.z());
+
+  if (!(job.simulation.time_step > 0))
+    job.simulation.time_step =
+        autoTimeStep({shape}, job.simulation.material, job.simulation.wall_material, pourMaxSpeed(job, top - c.floor_z));
+  if (c.type == ContainerSpec::Type::Periodic) {
+    job.simulation.periodicity.periodic[0] = job.simulation.periodicity.periodic[1] = true;
+    job.simulation.periodicity.lo = Vec3(-c.width / 2, -c.depth / 2, 0);
+    job.simulation.periodicity.length = Vec3(c.width, c.depth, 1);
+  }
+  Simulation sim(job.simulation);
+  sim.addShape(shape);
+  for (BodyInit b : bodies) {
+    b.velocity = Vec3(0, 0, -job.pour.drop_speed);
+    sim.addBody(b);
+  }
+  sim.addWall(PlaneWall{Vec3(0, 0, c.floor_z), Vec3::UnitZ(), {}});
+  if (c.type == ContainerSpec::Type::Box) {
+    sim.addWall(PlaneWall{Vec3(-c.width / 2, 0, 0), Vec3::UnitX(), {}});
+    sim.addWall(PlaneWall{Vec3(c.width / 2, 0, 0), -Vec3::UnitX(), {}});
+    sim.addWall(PlaneWall{Vec3(0, -c.depth / 2, 0), Vec3::UnitY(), {}});
+    sim.addWall(PlaneWall{Vec3(0, c.depth / 2, 0), -Vec3::UnitY(), {}});
+  } else if (c.type == ContainerSpec::Type::Cylinder) {
+    sim.addWall(CylinderWall{Vec3(0, 0, c.floor_z), Vec3::UnitZ(), c.diameter / 2, {}});
+  }
+  return sim;
+}
+
+}  // namespace
+
+VibratedPacking::VibratedPacking(const PackingJob& job) : job_(job), sim_(buildSimulation(job_)) {
+  length_scale_ = lengthScale(sim_.shape(0));
+  const double period_steps = 1.0 / (job_.vibration.frequency * job_.simulation.time_step);
+  progress_every_ = job_.progress_every > 0 ? job_.progress_every : std::max(1L, std::lround(period_steps / 10));
+}
+
+void VibratedPacking::enterPhase(Phase next) {
+  state_.phase = next;
+  state_.phase_start = sim_.time();
+  if (next == Phase::Vibrate) {
+    state_.vibration_start = sim_.time();
+    state_.vibration_end = state_.vibration_start + job_.vibration.cycles / job_.vibration.frequency;
+    applyContainerMotion();
+  }
+}
+
+// The container moves as a whole from vibration_start for the given cycles, then stops where it is (at rest,
+// since the motion has whole periods).
+void VibratedPacking::applyContainerMotion() {
+  const VibrationSettings& v = job_.vibration;
+  ContainerMotion motion;
+  motion.start = state_.vibration_start;
+  motion.end = state_.vibration_end;
+  auto term = [&](const Vec3& axis, double phase) {
+    SinusoidalMotion m;
+    m.axis = axis;
+    m.amplitude = v.amplitude;
+    m.frequency = v.frequency;
+    m.phase = phase;
+    motion.terms.push_back(m);
+  };
+  switch (v.axis) {
+    case VibrationAxis::X: term(Vec3::UnitX(), 0); break;
+    case VibrationAxis::Y: term(Vec3::UnitY(), 0); break;
+    case VibrationAxis::Z: term(Vec3::UnitZ(), 0); break;
+    case VibrationAxis::XYZ:
+      for (int k = 0; k < 3; ++k) term(Vec3::Unit(k), v.phases[k]);
+      break;
+  }
+  sim_.setContainerMotion(motion);
+}
+
+bool VibratedPacking::settled(const SettleCriterion& c) const {
+  const double elapsed = sim_.time() - state_.phase_start;
+  if (elapsed < c.min_time) return false;
+  const double scale = particle().mass * job_.simulation.gravity.norm() * length_scale_;
+  return sim_.kineticEnergy() / sim_.bodyCount() < c.energy * scale;
+}
+
+ProgressRecord VibratedPacking::advance() {
+  for (long k = 0; k < progress_every_ && !done(); ++k) {
+    sim_.step();
+    const double elapsed = sim_.time() - state_.phase_start;
+    const Phase before = state_.phase;
+    // Phase ends are checked every step for vibration (a time) and at the record cadence for settling (an
+    // energy sum over all bodies).
+    switch (state_.phase) {
+      case Phase::Pour:
+        if ((k + 1 == progress_every_ && settled(job_.pour.settle)) || elapsed >= job_.pour.settle.max_time) {
+          state_.settle_timed_out |= elapsed >= job_.pour.settle.max_time;
+          enterPhase(Phase::Vibrate);
+        }
+        break;
+      case Phase::Vibrate:
+        if (sim_.time() >= state_.vibration_end - 0.5 * job_.simulation.time_step) enterPhase(Phase::Relax);
+        break;
+      case Phase::Relax:
+        if ((k + 1 == progress_every_ && settled(job_.relax)) || elapsed >= job_.relax.max_time) {
+          state_.settle_timed_out |= elapsed >= job_.relax.max_time;
+          enterPhase(Phase::Done);
+        }
+        break;
+      case Phase::Done: break;
+    }
+    if (state_.phase != before) break;
+  }
+  return probe();
+}
+
+Snapshot VibratedPacking::snapshot() const {
+  return takeSnapshot(sim_, job_.container, sim_.containerMotion().displacement(sim_.time()));
+}
+
+ProgressRecord VibratedPacking::probe() const {
+  const Snapshot snap = snapshot();
+  ProgressRecord r;
+  r.step = sim_.stepCount();
+  r.time = sim_.time();
+  r.phase = state_.phase;
+  r.kinetic_energy = sim_.kineticEnergy();
+  r.container_displacement = snap.container_offset;
+  const analysis::BedHeight bed = analysis::bedHeight(snap, length_scale_, {}, job_.simulation.threads);
+  r.bed_height = bed.height;
+  const analysis::SamplingRegion region = analysis::samplingRegion(snap, bed.height, length_scale_);
+  analysis::DensitySettings density;
+  density.samples = job_.probe_samples;
+  density.seed = static_cast<std::uint64_t>(r.step) + 1;
+  const analysis::PackingDensity d = analysis::packingDensity(snap, region, density, job_.simulation.threads);
+  r.density = d.solid;
+  r.density_error = d.solid_error;
+  r.mean_cn = analysis::coordination(snap, region).mean_in_region;
+  return r;
+}
+
+analysis::PackingAnalysis VibratedPacking::analyze(const analysis::AnalysisSettings& settings) const {
+  return analysis::analyzePacking(snapshot(), settings);
+}
+
+void VibratedPacking::restore(const ProtocolState& protocol, const Simulation::DynamicState& dynamics) {
+  state_ = protocol;
+  if (state_.vibration_start >= 0) applyContainerMotion();
+  sim_.restoreDynamicState(dynamics);  // last: it also says whether the saved forces are current
+}
+
+}  // namespace cubepack
