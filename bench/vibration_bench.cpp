@@ -21,17 +21,18 @@ constexpr double kEdge = 0.01;
 constexpr double kHalfBox = 5 * kEdge;
 
 SimulationSettings benchSettings(int threads) {
+  Material m;
+  m.density = 2500;
+  m.youngs_modulus = 1e7;
+  m.poisson_ratio = 0.3;
+  m.sliding_friction = 0.3;
+  m.rolling_friction = 0.002;
+  m.restitution = 0.5;
   SimulationSettings s;
   s.time_step = 1e-5;
   s.threads = threads;
-  for (Material* m : {&s.material, &s.wall_material}) {
-    m->density = 2500;
-    m->youngs_modulus = 1e7;
-    m->poisson_ratio = 0.3;
-    m->sliding_friction = 0.3;
-    m->rolling_friction = 0.002;
-    m->restitution = 0.5;
-  }
+  s.material = m;
+  s.wall_material = m;
   return s;
 }
 
