@@ -3,8 +3,9 @@
 # 50 Hz with Gamma = 2; timed with cubepack (1 and 2 threads) and LIGGGHTS 3.8.0 (1 and 2 MPI ranks).
 # See bench/README.md.
 #
-# usage: bash bench/run.sh [--quick] [--settle-only]
+# usage: bash bench/run.sh [--quick] [--n N] [--settle-only]
 #   --quick        N = 500 only, 2000 steps (smoke test)
+#   --n N          only this bed size, 500 or 2000 (default: both)
 #   --settle-only  only build the LIGGGHTS beds (cached in $W/liggghts), time nothing
 # env:   W             work folder (default /tmp/cubepack-bench): beds, logs, results.csv
 #        CUBEPACK_BENCH use this driver binary instead of building build/bench/vibration_bench
@@ -17,17 +18,22 @@ W=${W:-/tmp/cubepack-bench}
 TMO=${LIGGGHTS_TIMEOUT:-3600}
 MPIRUN=(mpirun --allow-run-as-root --oversubscribe -np)
 
-QUICK=0; SETTLE_ONLY=0
-for a in "$@"; do
-  case $a in
+QUICK=0; SETTLE_ONLY=0; ONLY_N=""
+while [ $# -gt 0 ]; do
+  case $1 in
     --quick) QUICK=1 ;;
     --settle-only) SETTLE_ONLY=1 ;;
-    -h|--help) sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    *) echo "run.sh: unknown option '$a' (try --help)" >&2; exit 2 ;;
+    --n) [ $# -ge 2 ] && { [ "$2" = 500 ] || [ "$2" = 2000 ]; } ||
+           { echo "run.sh: --n takes 500 or 2000" >&2; exit 2; }
+         ONLY_N=$2; shift ;;
+    -h|--help) sed -n '2,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) echo "run.sh: unknown option '$1' (try --help)" >&2; exit 2 ;;
   esac
+  shift
 done
 
 if [ $QUICK = 1 ]; then NS=(500); else NS=(500 2000); fi
+[ -n "$ONLY_N" ] && NS=("$ONLY_N")
 steps_for() { if [ $QUICK = 1 ]; then echo 2000; elif [ "$1" = 500 ]; then echo 10000; else echo 4000; fi; }
 # LIGGGHTS phase A: top of the pour region (m) and settle steps per N.
 pour_top_for()     { if [ "$1" = 500 ]; then echo 0.4; else echo 1.45; fi; }
@@ -150,7 +156,8 @@ check_result() {   # a RESULT line must have every field, numeric where it shoul
 # ---------------------------------------------------------------- 2. timed runs
 run_cubepack() {   # run_cubepack N THREADS STEPS
   local n=$1 t=$2 s=$3 log=$W/cubepack-n$1-t$2.log
-  say "cubepack N=$n threads=$t steps=$s (the first run at each N settles and caches its bed; log: $log)"
+  local note=""; [ "$t" = 1 ] && note="; it settles and caches its bed first if it has none"
+  say "cubepack N=$n threads=$t steps=$s (log: $log$note)"
   local rc=0
   "$CPB" --n "$n" --threads "$t" --steps "$s" --work "$W" > "$log" 2>&1 || rc=$?
   if [ $rc != 0 ]; then tail -n 20 "$log" >&2; die "cubepack driver failed (exit $rc), see $log"; fi
