@@ -11,6 +11,7 @@ packages=(
   nlohmann-json3-dev
   libgtest-dev
   libhdf5-dev
+  python3-h5py
 )
 
 missing=()
