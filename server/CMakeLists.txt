@@ -3,6 +3,8 @@ add_library(cubepack_app
   src/explicit_job_runner.cpp
   src/progress_meter.cpp
   src/commands.cpp
+  src/packing_job_runner.cpp
+  src/packing_progress.cpp
 )
 target_include_directories(cubepack_app PUBLIC include PRIVATE src)
 target_link_libraries(cubepack_app PUBLIC cubepack_io cubepack_engine)

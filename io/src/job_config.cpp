@@ -291,6 +291,122 @@ void readRecord(Reader& r, const json& j, const std::string& path, RecordConfig&
   if (auto v = r.member(j, "every_steps", path, &Reader::integer)) rec.every_steps = *v;
 }
 
+// ---- vibrated-packing sections ----
+
+void readParticle(Reader& r, const json& j, const std::string& path, PackingConfig& c) {
+  if (!r.object(j, path, {"shape", "side", "sides", "radius", "spheres_per_edge", "sphere_radius", "count"})) return;
+  ShapeSpec& s = c.particle;
+  if (auto v = r.member(j, "count", path, &Reader::integer)) c.count = *v;
+  if (auto name = r.member(j, "shape", path, &Reader::string)) {
+    if (*name == "cube") s.type = ShapeSpec::Type::Cube;
+    else if (*name == "cuboid") s.type = ShapeSpec::Type::Cuboid;
+    else if (*name == "sphere") s.type = ShapeSpec::Type::Sphere;
+    else r.fail(at(path, "shape"), R"(expected one of "cube", "cuboid", "sphere")");
+  }
+  const bool box = s.type == ShapeSpec::Type::Cube || s.type == ShapeSpec::Type::Cuboid;
+  auto notFor = [&](std::string_view key, const char* why) {
+    if (j.contains(key)) r.fail(at(path, key), why);
+  };
+  if (s.type == ShapeSpec::Type::Cube) {
+    notFor("sides", R"(for "cuboid"; a cube has "side")");
+    if (auto v = r.member(j, "side", path, &Reader::number)) s.sides = Vec3::Constant(*v);
+  } else if (s.type == ShapeSpec::Type::Cuboid) {
+    notFor("side", R"(for "cube"; a cuboid has "sides")");
+    if (auto v = r.member(j, "sides", path, &Reader::vec3)) s.sides = *v;
+  }
+  if (s.type == ShapeSpec::Type::Sphere) {
+    notFor("side", R"(for "cube")");
+    notFor("sides", R"(for "cuboid")");
+    notFor("spheres_per_edge", "for cubes and cuboids");
+    notFor("sphere_radius", "for cubes and cuboids");
+    if (auto v = r.member(j, "radius", path, &Reader::number)) s.radius = *v;
+    else if (!j.contains("radius")) s.radius = 0.005;
+  } else {
+    notFor("radius", R"(for "sphere")");
+  }
+  if (box) {
+    if (auto v = r.member(j, "spheres_per_edge", path, &Reader::integer)) s.spheres_per_edge = *v;
+    if (auto v = r.member(j, "sphere_radius", path, &Reader::number)) s.sphere_radius = *v;
+    else if (!j.contains("sphere_radius")) s.sphere_radius = defaultSphereRadius(s);
+  }
+}
+
+void readContainer(Reader& r, const json& j, const std::string& path, ContainerSpec& c) {
+  if (!r.object(j, path, {"type", "width", "depth", "diameter", "periodic_xy", "floor_z"})) return;
+  if (auto name = r.member(j, "type", path, &Reader::string)) {
+    if (*name == "box") c.type = ContainerSpec::Type::Box;
+    else if (*name == "cylinder") c.type = ContainerSpec::Type::Cylinder;
+    else if (*name == "periodic") c.type = ContainerSpec::Type::Periodic;
+    else r.fail(at(path, "type"), R"(expected one of "box", "cylinder", "periodic")");
+  }
+  if (const auto it = j.find("periodic_xy"); it != j.end()) {
+    if (!it->is_boolean()) r.fail(at(path, "periodic_xy"), "expected true or false");
+    else if (it->get<bool>() && c.type == ContainerSpec::Type::Cylinder)
+      r.fail(at(path, "periodic_xy"), "a cylinder cannot be periodic");
+    else if (it->get<bool>()) c.type = ContainerSpec::Type::Periodic;
+    else if (c.type == ContainerSpec::Type::Periodic) r.fail(at(path, "periodic_xy"), R"(contradicts "type": "periodic")");
+  }
+  if (auto v = r.member(j, "width", path, &Reader::number)) c.width = *v;
+  if (auto v = r.member(j, "depth", path, &Reader::number)) c.depth = *v;
+  if (auto v = r.member(j, "diameter", path, &Reader::number)) c.diameter = *v;
+  if (auto v = r.member(j, "floor_z", path, &Reader::number)) c.floor_z = *v;
+}
+
+void readSettle(Reader& r, const json& j, const std::string& path, SettleCriterion& c) {
+  if (auto v = r.member(j, "settle_energy", path, &Reader::number)) c.energy = *v;
+  if (auto v = r.member(j, "min_time", path, &Reader::number)) c.min_time = *v;
+  if (auto v = r.member(j, "max_time", path, &Reader::number)) c.max_time = *v;
+}
+
+void readPour(Reader& r, const json& j, const std::string& path, PourSettings& p) {
+  if (!r.object(j, path, {"fill_fraction", "floor_gap", "drop_speed", "settle_energy", "min_time", "max_time"})) return;
+  if (auto v = r.member(j, "fill_fraction", path, &Reader::number)) p.fill_fraction = *v;
+  if (auto v = r.member(j, "floor_gap", path, &Reader::number)) p.floor_gap = *v;
+  if (auto v = r.member(j, "drop_speed", path, &Reader::number)) p.drop_speed = *v;
+  readSettle(r, j, path, p.settle);
+}
+
+void readRelax(Reader& r, const json& j, const std::string& path, SettleCriterion& c) {
+  if (!r.object(j, path, {"settle_energy", "min_time", "max_time"})) return;
+  readSettle(r, j, path, c);
+}
+
+void readVibration(Reader& r, const json& j, const std::string& path, PackingConfig& c) {
+  if (!r.object(j, path, {"axis", "frequency", "amplitude", "gamma", "cycles", "duration", "phases"})) return;
+  VibrationSettings& v = c.vibration;
+  if (auto name = r.member(j, "axis", path, &Reader::string)) {
+    if (*name == "x") v.axis = VibrationAxis::X;
+    else if (*name == "y") v.axis = VibrationAxis::Y;
+    else if (*name == "z") v.axis = VibrationAxis::Z;
+    else if (*name == "xyz") v.axis = VibrationAxis::XYZ;
+    else r.fail(at(path, "axis"), R"(expected one of "x", "y", "z", "xyz")");
+  }
+  const bool a = j.contains("amplitude"), f = j.contains("frequency"), g = j.contains("gamma");
+  const int given = int(a) + int(f) + int(g);
+  if (given == 3) {
+    r.fail(path, "give two of amplitude, frequency and gamma, not all three");
+    return;
+  }
+  if (auto x = r.member(j, "amplitude", path, &Reader::number)) v.amplitude = *x;
+  if (auto x = r.member(j, "frequency", path, &Reader::number)) v.frequency = *x;
+  if (auto x = r.member(j, "gamma", path, &Reader::number)) v.gamma = *x;
+  // Two of the three: those the job gives, completed by the defaults f = 50 Hz, then gamma = 2.
+  c.amplitude_given = a;
+  c.frequency_given = f || given < 2;
+  c.gamma_given = g || given == 0 || (given == 1 && f);
+  if (j.contains("cycles") && j.contains("duration")) r.fail(at(path, "duration"), "give cycles or duration, not both");
+  if (auto x = r.member(j, "cycles", path, &Reader::number)) v.cycles = *x;
+  if (auto x = r.member(j, "duration", path, &Reader::number)) c.vibration_duration = *x;
+  if (auto x = r.member(j, "phases", path, &Reader::vec3)) v.phases = {x->x(), x->y(), x->z()};
+}
+
+void readOutput(Reader& r, const json& j, const std::string& path, OutputConfig& o) {
+  if (!r.object(j, path, {"progress_every", "checkpoint_every", "probe_samples"})) return;
+  if (auto v = r.member(j, "progress_every", path, &Reader::integer)) o.progress_every = *v;
+  if (auto v = r.member(j, "checkpoint_every", path, &Reader::number)) o.checkpoint_every = *v;
+  if (auto v = r.member(j, "probe_samples", path, &Reader::integer)) o.probe_samples = *v;
+}
+
 /// One top-level key of a job and its reader.
 struct Section {
   std::string_view key;
@@ -327,12 +443,22 @@ constexpr Section kSections[] = {
     {"threads", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
        if (auto v = r.integer(j, p)) c.threads = *v;
      }},
-    {"bodies", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readList(r, j, p, c.bodies, readBody); }},
+    {"bodies", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
+       c.lists_bodies = true;
+       readList(r, j, p, c.bodies, readBody);
+     }},
     {"walls", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readList(r, j, p, c.walls, readWall); }},
     {"record", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readRecord(r, j, p, c.record); }},
     {"initial_overlap_tolerance", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
        if (auto v = r.number(j, p)) c.initial_overlap_tolerance = *v;
      }},
+    {"particle", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readParticle(r, j, p, c.packing); }},
+    {"container",
+     [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readContainer(r, j, p, c.packing.container); }},
+    {"pour", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readPour(r, j, p, c.packing.pour); }},
+    {"vibration", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readVibration(r, j, p, c.packing); }},
+    {"relax", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readRelax(r, j, p, c.packing.relax); }},
+    {"output", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readOutput(r, j, p, c.packing.output); }},
 };
 
 /// True when `inner` is `outer` or lies inside it (`bodies[0].shape` is inside `bodies[0]` and `bodies`).
@@ -396,6 +522,48 @@ void checkShape(Checker& c, const ShapeSpec& s, const std::string& path) {
   }
 }
 
+void checkSettle(Checker& c, const SettleCriterion& s, const std::string& path) {
+  c.require(s.energy > 0, at(path, "settle_energy"), "must be > 0");
+  c.require(s.min_time >= 0, at(path, "min_time"), "must be >= 0");
+  c.require(s.max_time > 0 && s.max_time >= s.min_time, at(path, "max_time"), "must be > 0 and >= min_time");
+}
+
+void checkPacking(Checker& c, const JobConfig& job) {
+  const PackingConfig& p = job.packing;
+  checkShape(c, p.particle, "particle");
+  c.require(p.count >= 1 && p.count <= 200000, "particle.count", "must lie in [1, 200000]");
+  c.require(job.mass_model != MassModel::Solid || p.particle.type != ShapeSpec::Type::Spheres, "mass_model",
+            R"(a list of spheres has no solid form)");
+  const double a = p.particle.type == ShapeSpec::Type::Sphere ? 2 * p.particle.radius : p.particle.sides.maxCoeff();
+  const ContainerSpec& box = p.container;
+  if (box.type == ContainerSpec::Type::Cylinder) {
+    c.require(box.diameter > 2 * a, "container.diameter", "must be more than twice the particle size");
+  } else {
+    // A periodic cell must hold at least three particle sizes, so a body never meets its own image.
+    const double least = box.type == ContainerSpec::Type::Periodic ? 3 * a : 2 * a;
+    const char* why = box.type == ContainerSpec::Type::Periodic ? "must be at least three particle sizes"
+                                                                : "must be more than twice the particle size";
+    c.require(box.width > least, "container.width", why);
+    c.require(box.depth > least, "container.depth", why);
+  }
+  c.require(std::isfinite(box.floor_z), "container.floor_z", "expected a finite number");
+  c.require(p.pour.fill_fraction > 0 && p.pour.fill_fraction <= 0.5, "pour.fill_fraction", "must lie in (0, 0.5]");
+  c.require(p.pour.floor_gap >= 0, "pour.floor_gap", "must be >= 0");
+  c.require(p.pour.drop_speed >= 0, "pour.drop_speed", "must be >= 0");
+  checkSettle(c, p.pour.settle, "pour");
+  checkSettle(c, p.relax, "relax");
+  const VibrationSettings& v = p.vibration;
+  if (p.amplitude_given) c.require(v.amplitude > 0, "vibration.amplitude", "must be > 0");
+  if (p.frequency_given) c.require(v.frequency > 0, "vibration.frequency", "must be > 0");
+  if (p.gamma_given) c.require(v.gamma > 0, "vibration.gamma", "must be > 0");
+  if (p.vibration_duration) c.require(*p.vibration_duration > 0, "vibration.duration", "must be > 0");
+  else c.require(v.cycles > 0, "vibration.cycles", "must be > 0");
+  c.require(job.gravity.norm() > 0, "gravity", "a pour needs gravity");
+  c.require(p.output.progress_every >= 0, "output.progress_every", "must be >= 0 (0: ten records per cycle)");
+  c.require(p.output.checkpoint_every >= 0, "output.checkpoint_every", "must be >= 0");
+  c.require(p.output.probe_samples >= 100, "output.probe_samples", "must be >= 100");
+}
+
 }  // namespace
 
 std::vector<ConfigError> validateJobConfig(const JobConfig& job) {
@@ -405,13 +573,19 @@ std::vector<ConfigError> validateJobConfig(const JobConfig& job) {
   checkMaterial(c, job.wall_material, "wall_material");
   c.require(job.gravity.allFinite(), "gravity", "expected 3 finite numbers");
   if (job.time_step) c.require(*job.time_step > 0, "time_step", R"(must be > 0 or "auto")");
-  if (job.duration) c.require(*job.duration > 0, "duration", "must be > 0");
-  else if (!job.bodies.empty()) c.require(false, "duration", "required when bodies are given");
+  if (job.isPackingJob()) {
+    c.require(job.walls.empty(), "walls", R"(walls go with bodies; a vibrated-packing job's walls come from "container")");
+    c.require(!job.duration, "duration", R"(for explicit-body jobs; a vibrated-packing job runs its phases (vibration.cycles))");
+    checkPacking(c, job);
+  } else {
+    c.require(!job.bodies.empty() || !job.lists_bodies, "bodies",
+              R"(at least one body is required (leave "bodies" out for a vibrated-packing job))");
+    if (job.duration) c.require(*job.duration > 0, "duration", "must be > 0");
+    else c.require(false, "duration", "required when bodies are given");
+  }
   c.require(job.threads >= 0, "threads", "must be >= 0 (0: all cores)");
   c.require(job.record.every_steps >= 1, "record.every_steps", "must be >= 1");
   c.require(job.initial_overlap_tolerance >= 0, "initial_overlap_tolerance", "must be >= 0");
-  c.require(!job.bodies.empty(), "bodies",
-            "at least one body is required (jobs without explicit bodies are not supported yet)");
   for (std::size_t i = 0; i < job.bodies.size(); ++i) {
     const auto& b = job.bodies[i];
     const auto path = at("bodies", i);
@@ -452,6 +626,10 @@ JobParse parseJobConfig(const json& job) {
                                        [&](const Section& s) { return s.key == item.key(); });
     if (section == std::end(kSections)) r.fail(item.key(), "unknown field");
     else section->read(r, item.value(), item.key(), result.config);
+  }
+  if (job.contains("bodies")) {
+    for (const char* key : {"particle", "container", "pour", "vibration", "relax", "output"})
+      if (job.contains(key)) r.fail(key, R"(for vibrated-packing jobs; this job lists "bodies")");
   }
   // Range checks on what was read; a field that could not be read has its error already, so checks on it
   // (or on what lies inside it) would only repeat that.
@@ -586,6 +764,80 @@ json toJson(const ShapeSpec& s) {
   return {};
 }
 
+namespace {
+
+const char* containerTypeName(ContainerSpec::Type t) {
+  return t == ContainerSpec::Type::Cylinder ? "cylinder" : t == ContainerSpec::Type::Periodic ? "periodic" : "box";
+}
+
+const char* axisName(VibrationAxis a) {
+  return a == VibrationAxis::X ? "x" : a == VibrationAxis::Y ? "y" : a == VibrationAxis::Z ? "z" : "xyz";
+}
+
+json settleJson(const SettleCriterion& c) {
+  return {{"settle_energy", c.energy}, {"min_time", c.min_time}, {"max_time", c.max_time}};
+}
+
+/// The vibrated-packing sections of a job.
+json packingJson(const PackingConfig& p) {
+  json particle = toJson(p.particle);
+  particle["shape"] = particle["type"];
+  particle.erase("type");
+  particle["count"] = p.count;
+  json container = {{"type", containerTypeName(p.container.type)}, {"floor_z", p.container.floor_z}};
+  if (p.container.type == ContainerSpec::Type::Cylinder) {
+    container["diameter"] = p.container.diameter;
+  } else {
+    container["width"] = p.container.width;
+    container["depth"] = p.container.depth;
+  }
+  json pour = settleJson(p.pour.settle);
+  pour["fill_fraction"] = p.pour.fill_fraction;
+  pour["floor_gap"] = p.pour.floor_gap;
+  pour["drop_speed"] = p.pour.drop_speed;
+  const VibrationSettings& v = p.vibration;
+  json vibration = {{"axis", axisName(v.axis)}, {"phases", {v.phases[0], v.phases[1], v.phases[2]}}};
+  if (p.amplitude_given) vibration["amplitude"] = v.amplitude;
+  if (p.frequency_given) vibration["frequency"] = v.frequency;
+  if (p.gamma_given) vibration["gamma"] = v.gamma;
+  if (p.vibration_duration) vibration["duration"] = *p.vibration_duration;
+  else vibration["cycles"] = v.cycles;
+  return {{"particle", particle},
+          {"container", container},
+          {"pour", pour},
+          {"vibration", vibration},
+          {"relax", settleJson(p.relax)},
+          {"output",
+           {{"progress_every", p.output.progress_every},
+            {"checkpoint_every", p.output.checkpoint_every},
+            {"probe_samples", p.output.probe_samples}}}};
+}
+
+}  // namespace
+
+PackingJob toPackingJob(const JobConfig& job) {
+  const PackingConfig& p = job.packing;
+  PackingJob out;
+  out.particle = p.particle;
+  out.mass_model = job.mass_model;
+  out.count = p.count;
+  out.container = p.container;
+  out.pour = p.pour;
+  out.vibration = p.vibration;
+  resolveVibration(out.vibration, job.gravity.norm(), p.amplitude_given, p.frequency_given, p.gamma_given);
+  if (p.vibration_duration) out.vibration.cycles = *p.vibration_duration * out.vibration.frequency;
+  out.relax = p.relax;
+  out.simulation.material = job.material;
+  out.simulation.wall_material = job.wall_material;
+  out.simulation.gravity = job.gravity;
+  out.simulation.time_step = job.time_step.value_or(0.0);
+  out.simulation.threads = job.threads;
+  out.seed = static_cast<std::uint64_t>(job.seed);
+  out.progress_every = p.output.progress_every;
+  out.probe_samples = p.output.probe_samples;
+  return out;
+}
+
 json toJson(const JobConfig& job) {
   json bodies = json::array();
   for (const auto& b : job.bodies) {
@@ -614,11 +866,15 @@ json toJson(const JobConfig& job) {
             {"wall_material", toJson(job.wall_material)},
             {"mass_model", massModelName(job.mass_model)},
             {"gravity", toJson(job.gravity)},
-            {"threads", job.threads},
-            {"bodies", bodies},
-            {"walls", walls},
-            {"record", {{"every_steps", job.record.every_steps}}},
-            {"initial_overlap_tolerance", job.initial_overlap_tolerance}};
+            {"threads", job.threads}};
+  if (job.isPackingJob()) {
+    j.update(packingJson(job.packing));
+  } else {
+    j["bodies"] = bodies;
+    j["walls"] = walls;
+    j["record"] = {{"every_steps", job.record.every_steps}};
+    j["initial_overlap_tolerance"] = job.initial_overlap_tolerance;
+  }
   if (job.time_step) j["time_step"] = *job.time_step;
   else j["time_step"] = "auto";
   if (job.duration) j["duration"] = *job.duration;
@@ -675,7 +931,8 @@ bool operator==(const JobConfig& a, const JobConfig& b) {
          a.time_step == b.time_step && a.duration == b.duration && a.threads == b.threads &&
          std::equal(a.bodies.begin(), a.bodies.end(), b.bodies.begin(), b.bodies.end(), sameBody) &&
          std::equal(a.walls.begin(), a.walls.end(), b.walls.begin(), b.walls.end(), sameWall) &&
-         a.record.every_steps == b.record.every_steps && a.initial_overlap_tolerance == b.initial_overlap_tolerance;
+         a.record.every_steps == b.record.every_steps && a.initial_overlap_tolerance == b.initial_overlap_tolerance &&
+         a.lists_bodies == b.lists_bodies && packingJson(a.packing) == packingJson(b.packing);
 }
 
 double defaultSphereRadius(const ShapeSpec& shape) { return shape.sides.minCoeff() / 6; }

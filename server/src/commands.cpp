@@ -5,7 +5,11 @@
 #include <ostream>
 
 #include "cubepack/app/explicit_job_runner.hpp"
+#include "cubepack/app/packing_job_runner.hpp"
+#include "cubepack/app/packing_progress.hpp"
 #include "cubepack/io/job_config.hpp"
+#include "cubepack/io/result_file.hpp"
+#include "cubepack/io/summary_json.hpp"
 
 namespace cubepack {
 
@@ -29,11 +33,115 @@ std::filesystem::path defaultOutputFolder(const std::string& name) {
   return std::filesystem::path("runs") / (safe + "-" + stamp);
 }
 
+namespace {
+
+std::string number(double v, const char* format = "%.4f") {
+  char text[64];
+  std::snprintf(text, sizeof text, format, v);
+  return text;
+}
+
+int runPackingCommand(const JobConfig& config, const RunOptions& options, std::ostream& out, std::ostream& err,
+                      std::FILE* progress_out) {
+  PackingJob job;
+  try {
+    job = toPackingJob(config);
+  } catch (const std::invalid_argument& e) {
+    err << "vibration: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const auto folder = options.out ? *options.out : defaultOutputFolder(config.name);
+  PackingProgress progress(options.progress, progress_out);
+  double vibration_start = -1, vibration_end = -1;
+  Phase last = Phase::Pour;
+  PackingRunOptions run;
+  run.out = folder;
+  run.resume = options.resume;
+  run.checkpoint_every = config.packing.output.checkpoint_every;
+  run.on_progress = [&](const ProgressRecord& r, bool) {
+    if (r.phase == Phase::Vibrate && last == Phase::Pour) {
+      vibration_start = r.time;
+      vibration_end = r.time + job.vibration.cycles / job.vibration.frequency;
+    }
+    last = r.phase;
+    progress.update(r, vibration_start, vibration_end);
+  };
+  try {
+    const PackingRunOutcome outcome = runPackingJob(job, toJson(config), run);
+    progress.finish();
+    const auto& s = outcome.summary;
+    auto value = [](const nlohmann::json& j) { return j.is_number() ? j.get<double>() : std::nan(""); };
+    out << "loose density " << number(value(s["loose_density"]["solid"])) << " (after pouring), final density "
+        << number(value(s["final_density"]["solid"])) << " +- " << number(value(s["final_density"]["solid_error"]))
+        << " (true cubes in the sampling region; sphere envelope " << number(value(s["final_density"]["envelope"]))
+        << ")\n"
+        << "mean CN " << number(value(s["coordination"]["mean_in_region"]), "%.2f") << ", P4 "
+        << number(value(s["order"]["p4"]), "%.3f") << ", S2 " << number(value(s["order"]["s2"]), "%.3f") << "\n"
+        << "outputs in " << folder.string() << "/ (job.json, series.csv, summary.json, result.h5), "
+        << number(value(s["wall_time_s"]), "%.0f") << " s wall time\n";
+    return kExitOk;
+  } catch (const SimulationError& e) {
+    progress.finish();
+    err << "error: " << e.what() << "\n";
+    return kExitFailure;
+  } catch (const std::invalid_argument& e) {
+    progress.finish();
+    err << "error: the job cannot be set up: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    progress.finish();
+    err << "error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}
+
+}  // namespace
+
+int analyzeCommand(const std::filesystem::path& result, std::ostream& out, std::ostream& err) {
+  try {
+    const ResultFile file = readResultFile(result);
+    const auto job = nlohmann::json::parse(file.job_json);
+    analysis::AnalysisSettings settings;
+    settings.density.seed = job.value("seed", 1);
+    const analysis::PackingAnalysis a = analysis::analyzePacking(file.snapshot, settings);
+    SummaryInputs inputs;
+    inputs.job_name = job.value("name", "job");
+    inputs.loose = a;
+    inputs.final_packing = a;
+    nlohmann::json summary = summaryJson(inputs);
+    nlohmann::json report = {{"file", result.string()},
+                             {"time", file.snapshot.time},
+                             {"bodies", file.snapshot.bodyCount()},
+                             {"density", summary["final_density"]},
+                             {"bed_height", summary["bed_height"]},
+                             {"coordination", summary["coordination"]},
+                             {"rdf", summary["rdf"]},
+                             {"order", summary["order"]},
+                             {"contact_types", summary["contact_types"]},
+                             {"units", summary["units"]}};
+    out << report.dump(2) << "\n";
+    return kExitOk;
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+}
+
 int validateCommand(const std::filesystem::path& job, std::ostream& out, std::ostream& err) {
   const auto parse = loadJobConfig(job);
   if (!parse.ok()) {
     printErrors(parse.errors, err);
     return kExitBadInput;
+  }
+  if (parse.config.isPackingJob()) {
+    try {
+      (void)toPackingJob(parse.config);
+    } catch (const std::invalid_argument& e) {
+      err << "vibration: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    out << toJsonText(parse.config);
+    return kExitOk;
   }
   const auto prepared = prepareExplicitJob(parse.config);
   if (!prepared.job) {
@@ -45,13 +153,18 @@ int validateCommand(const std::filesystem::path& job, std::ostream& out, std::os
 }
 
 int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err, std::FILE* progress_out) {
-  const auto parse = loadJobConfig(options.job);
+  const auto parse = loadJobConfig(options.resume && options.out ? *options.out / "job.json" : options.job);
   if (!parse.ok()) {
     printErrors(parse.errors, err);
     return kExitBadInput;
   }
   JobConfig config = parse.config;
   if (options.threads) config.threads = *options.threads;
+  if (config.isPackingJob()) return runPackingCommand(config, options, out, err, progress_out);
+  if (options.resume) {
+    err << "--resume: only vibrated-packing jobs keep checkpoints\n";
+    return kExitBadInput;
+  }
   auto prepared = prepareExplicitJob(config);
   if (!prepared.job) {
     printErrors(prepared.errors, err);

@@ -14,7 +14,7 @@ struct Material {
   double rolling_friction = 0.002;    ///< rolling friction coefficient mu_r (-), torque mu_r * Rbar * |F_cn|
   double damping_normal = 0.3;        ///< normal damping coefficient c_n (-)
   double damping_tangential = 0.3;    ///< tangential damping coefficient c_t (-)
-  std::optional<double> restitution;  ///< if set, c_n (and c_t, unless given) follow from it (-)
+  std::optional<double> restitution;  ///< if set, c_n follows from it (c_t stays damping_tangential) (-)
 };
 
 /// Parameters of one kind of contact (particle-particle or particle-wall), fixed before step 1.

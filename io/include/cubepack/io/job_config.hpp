@@ -1,10 +1,10 @@
 #pragma once
 // A job as its JSON file gives it, read into typed structs with every default filled in, and written back.
 //
-// Only explicit-body jobs so far (ARCHITECTURE.md, "A job"): bodies, walls, gravity, a duration and a
-// recording interval. The vibrated-packing sections (particle, container, pour, vibration, relax, output)
-// come later; each top-level section has its own reader in job_config.cpp, so a new section is one more
-// reader and one more entry in the table of sections.
+// Two kinds of job (ARCHITECTURE.md, "A job"): a vibrated-packing job (sections particle, container, pour,
+// vibration, relax, output), and an explicit-body job, which lists bodies and walls and runs for a duration,
+// recording trajectory.csv. A job that lists bodies is an explicit-body job. Each top-level section has its
+// own reader in job_config.cpp, so a new section is one more reader and one more entry in the table.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -16,6 +16,7 @@
 #include "cubepack/material.hpp"
 #include "cubepack/shape.hpp"
 #include "cubepack/types.hpp"
+#include "cubepack/vibrated_packing.hpp"
 #include "cubepack/wall.hpp"
 
 namespace cubepack {
@@ -34,6 +35,34 @@ struct RecordConfig {
   int every_steps = 100;  ///< one record every this many steps, plus step 0 and the last step (-)
 };
 
+/// What a vibrated-packing job writes besides its results.
+struct OutputConfig {
+  long progress_every = 0;        ///< steps between progress records (-); 0: ten per vibration cycle
+  double checkpoint_every = 120;  ///< wall time between checkpoints (s); 0: only when stopped
+  long probe_samples = 20000;     ///< density sample points of a progress record (-)
+};
+
+/// The vibrated-packing part of a job (PHYSICS.md §4-5).
+struct PackingConfig {
+  ShapeSpec particle;                  ///< shape; default a cube of 10 mm, 4 spheres per edge, r = a/6
+  int count = 500;                     ///< particles (-)
+  ContainerSpec container;             ///< default a 0.1 m x 0.1 m box
+  PourSettings pour;
+  VibrationSettings vibration;         ///< amplitude, frequency and gamma all filled in
+  bool amplitude_given = false;        ///< which two of amplitude, frequency, gamma the job gave (the third follows)
+  bool frequency_given = true;
+  bool gamma_given = true;
+  std::optional<double> vibration_duration;  ///< (s); when given, it sets the cycles
+  SettleCriterion relax{1e-6, 0.1, 20};
+  OutputConfig output;
+  PackingConfig() {
+    particle.type = ShapeSpec::Type::Cube;
+    particle.sides = Vec3::Constant(0.01);
+    particle.spheres_per_edge = 4;
+    particle.sphere_radius = 0.01 / 6;
+  }
+};
+
 /// A job: every field has its default, so a job file names only what it changes. Units are SI.
 struct JobConfig {
   std::string name = "job";                 ///< used in the default output folder name
@@ -49,6 +78,10 @@ struct JobConfig {
   std::vector<PlaneWall> walls;             ///< plane walls, normals of unit length
   RecordConfig record;                      ///< trajectory recording
   double initial_overlap_tolerance = 0.01;  ///< largest overlap allowed at the start, fraction of the smaller element radius (-)
+  PackingConfig packing;                    ///< the vibrated-packing job, when no bodies are listed
+  bool lists_bodies = false;                ///< the job has a "bodies" key: an explicit-body job
+
+  bool isPackingJob() const { return !lists_bodies && bodies.empty(); }
 
   friend bool operator==(const JobConfig&, const JobConfig&);
 };
@@ -91,6 +124,9 @@ struct JobParse {
 
 /// The default element sphere radius of a cube or cuboid: a/6 of its shortest edge (m).
 [[nodiscard]] double defaultSphereRadius(const ShapeSpec& shape);
+
+/// The engine's form of a vibrated-packing job (time step 0 when "auto").
+[[nodiscard]] PackingJob toPackingJob(const JobConfig& job);
 
 /// "union" or "solid".
 [[nodiscard]] std::string_view massModelName(MassModel model);

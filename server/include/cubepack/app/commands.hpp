@@ -15,11 +15,15 @@ struct RunOptions {
   std::filesystem::path job;                ///< the job file
   std::optional<std::filesystem::path> out; ///< output folder; default runs/<name>-<YYYYmmdd-HHMMSS>/
   std::optional<int> threads;               ///< overrides the job's "threads"
+  bool resume = false;                      ///< continue the job in `out` from its checkpoint (job: out/job.json)
   ProgressMeter::Style progress = ProgressMeter::Style::Silent;
 };
 
 /// `cubepack run`: messages on `out`, errors (`field: message`, one per line) and progress on `err`.
 int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err, std::FILE* progress_out = stderr);
+
+/// `cubepack analyze`: recompute the analysis of a result.h5 and print it as JSON on `out`.
+int analyzeCommand(const std::filesystem::path& result, std::ostream& out, std::ostream& err);
 
 /// `cubepack validate`: the filled-in job as JSON on `out`, or the errors on `err`.
 int validateCommand(const std::filesystem::path& job, std::ostream& out, std::ostream& err);

@@ -1,0 +1,148 @@
+#include "cubepack/app/packing_job_runner.hpp"
+
+#include <chrono>
+#include <fstream>
+#include <optional>
+#include <stdexcept>
+
+#include "cubepack/io/checkpoint_file.hpp"
+#include "cubepack/io/result_file.hpp"
+#include "cubepack/io/series_csv.hpp"
+#include "cubepack/io/summary_json.hpp"
+
+namespace cubepack {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+void writeText(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw std::runtime_error("cannot write " + path.string());
+}
+
+// The loose packing is kept as its own small result file, so a resumed job measures exactly the same state.
+constexpr const char* kLooseFile = "loose.h5";
+
+}  // namespace
+
+analysis::AnalysisSettings jobAnalysisSettings(const PackingJob& job) {
+  analysis::AnalysisSettings settings;
+  settings.threads = job.simulation.threads;
+  settings.density.seed = job.seed;
+  return settings;
+}
+
+PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job_document,
+                                const PackingRunOptions& options) {
+  std::filesystem::create_directories(options.out);
+  const auto checkpoint_path = options.out / "checkpoint.h5";
+  const auto loose_path = options.out / kLooseFile;
+  const auto started = Clock::now();
+
+  VibratedPacking packing(job);
+  nlohmann::json document = job_document;
+  document["time_step"] = packing.job().simulation.time_step;  // "auto" resolved
+  const std::string job_json = document.dump(2) + "\n";
+  std::vector<ProgressRecord> series;
+  double wall_before = 0;  // wall time of earlier sessions of a resumed job (s)
+  std::optional<analysis::PackingAnalysis> loose;
+  const analysis::AnalysisSettings settings = jobAnalysisSettings(packing.job());
+
+  if (options.resume) {
+    const Checkpoint checkpoint = readCheckpoint(checkpoint_path);
+    if (nlohmann::json::parse(checkpoint.job_json) != document)
+      throw std::runtime_error(checkpoint_path.string() + " belongs to another job (its job.json differs)");
+    packing.restore(checkpoint.protocol, checkpoint.dynamics);
+    series = checkpoint.series;
+    const auto state = nlohmann::json::parse(checkpoint.runner_state);
+    wall_before = state.value("wall_time", 0.0);
+    if (std::filesystem::exists(loose_path))
+      loose = analysis::analyzePacking(readResultFile(loose_path).snapshot, settings);
+  } else {
+    writeText(options.out / "job.json", job_json);
+    series.push_back(packing.probe());
+  }
+  SeriesCsvWriter csv(options.out / "series.csv");
+  for (const ProgressRecord& r : series) {
+    csv.append(r);
+    if (options.on_progress) options.on_progress(r, options.resume);
+  }
+
+  auto runnerState = [&] {
+    nlohmann::json state;
+    state["wall_time"] = wall_before + std::chrono::duration<double>(Clock::now() - started).count();
+    state["steps"] = packing.simulation().stepCount();
+    return state.dump();
+  };
+  auto checkpoint = [&] {
+    writeCheckpoint(checkpoint_path, Checkpoint{job_json, packing.protocolState(), packing.simulation().dynamicState(),
+                                                series, runnerState()});
+  };
+
+  auto last_checkpoint = Clock::now();
+  const long first_step = packing.simulation().stepCount();
+  while (!packing.done()) {
+    if (options.stop_requested && options.stop_requested()) {
+      checkpoint();
+      return {false, {}};
+    }
+    const Phase before = packing.phase();
+    const ProgressRecord record = packing.advance();
+    series.push_back(record);
+    csv.append(record);
+    if (options.on_progress) options.on_progress(record, false);
+    if (before == Phase::Pour && record.phase != Phase::Pour) {
+      // The loose packing: the state at the end of the pour, kept and measured.
+      const Snapshot snap = packing.snapshot();
+      ResultFile loose_file;
+      loose_file.job_json = job_json;
+      loose_file.snapshot = snap;
+      loose = analysis::analyzePacking(snap, settings);
+      writeResultFile(loose_path, loose_file, ResultAnalyses{std::nullopt, loose});
+    }
+    if (options.checkpoint_every > 0 &&
+        std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= options.checkpoint_every) {
+      checkpoint();
+      last_checkpoint = Clock::now();
+    }
+  }
+  csv.close();
+
+  const Snapshot final_state = packing.snapshot();
+  const analysis::PackingAnalysis final_packing = analysis::analyzePacking(final_state, settings);
+  if (!loose) loose = final_packing;  // a job that never left the pour (cannot happen: Done follows Relax)
+  const double wall = wall_before + std::chrono::duration<double>(Clock::now() - started).count();
+  const long steps = packing.simulation().stepCount();
+  // Throughput of this session's steps over this session's wall time (a resumed job's earlier sessions
+  // are in `wall` but not here).
+  const Throughput rate =
+      throughput(final_state, steps - first_step, std::chrono::duration<double>(Clock::now() - started).count());
+
+  SummaryInputs inputs;
+  inputs.job_name = document.value("name", "job");
+  inputs.loose = *loose;
+  inputs.final_packing = final_packing;
+  inputs.series = series;
+  inputs.wall_time = wall;
+  inputs.steps = steps;
+  inputs.element_sphere_steps_per_s = rate.element_sphere_steps_per_s;
+  inputs.body_steps_per_s = rate.body_steps_per_s;
+  inputs.max_overlap = packing.simulation().stats().max_overlap;
+  inputs.max_overlap_fraction_of_a = inputs.max_overlap / final_packing.length_scale;
+  inputs.time_step = packing.job().simulation.time_step;
+  inputs.settle_timed_out = packing.protocolState().settle_timed_out;
+  const nlohmann::json summary = summaryJson(inputs);
+  writeText(options.out / "summary.json", summary.dump(2) + "\n");
+
+  ResultFile result;
+  result.job_json = job_json;
+  result.snapshot = final_state;
+  result.series = series;
+  result.checkpoint = Checkpoint{job_json, packing.protocolState(), packing.simulation().dynamicState(), series, runnerState()};
+  writeResultFile(options.out / "result.h5", result, ResultAnalyses{final_packing, loose});
+  return {true, summary};
+}
+
+}  // namespace cubepack
