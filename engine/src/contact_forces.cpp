@@ -14,7 +14,7 @@ void sphereSphereForces(Simulation::State& s, double& max_overlap) {
   const long pairs = static_cast<long>(s.pairs.size());
   const double dt = s.settings.time_step;
   double largest = 0;
-#pragma omp parallel for num_threads(s.threads) schedule(static) reduction(max : largest)
+#pragma omp parallel for num_threads(s.threads) schedule(static) reduction(max : largest) if (pairs >= kParallelItems)
   for (long p = 0; p < pairs; ++p) {
     const int i = s.pair_i[p], j = s.pairs.partner[p];
     const double ri = s.s_radius[i], rj = s.s_radius[j];
@@ -59,7 +59,7 @@ void sphereWallForces(Simulation::State& s, double& max_overlap) {
     wall_velocity[k] = s.wallVelocity(int(k), s.time);
   }
   double largest = 0;
-#pragma omp parallel for num_threads(s.threads) schedule(static) reduction(max : largest)
+#pragma omp parallel for num_threads(s.threads) schedule(static) reduction(max : largest) if (contacts >= kParallelItems)
   for (long c = 0; c < contacts; ++c) {
     const int i = s.wc_sphere[c], wall = s.wc_wall[c];
     const double r = s.s_radius[i];
@@ -100,7 +100,7 @@ void computeForces(Simulation::State& s) {
 
   const int bodies = s.bodyCount();
   const Vec3 g = s.settings.gravity;
-#pragma omp parallel for num_threads(s.threads) schedule(static)
+#pragma omp parallel for num_threads(s.threads) schedule(static) if (bodies >= kParallelBodies)
   for (int b = 0; b < bodies; ++b) {
     Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
     for (int e = s.incident_start[b]; e < s.incident_start[b + 1]; ++e) {

@@ -19,7 +19,7 @@ void carryPairHistory(const PairList& old_pairs, const std::vector<Vec3>& old_hi
   const int rows = static_cast<int>(pairs.row_start.size()) - 1;
   const int old_rows = static_cast<int>(old_pairs.row_start.size()) - 1;
   history.assign(pairs.size(), Vec3::Zero());
-#pragma omp parallel for num_threads(threads) schedule(static)
+#pragma omp parallel for num_threads(threads) schedule(static) if (rows >= kParallelItems)
   for (int i = 0; i < std::min(rows, old_rows); ++i) {
     int a = old_pairs.row_start[i];
     const int a_end = old_pairs.row_start[i + 1];
@@ -44,7 +44,7 @@ void buildWallCandidates(Simulation::State& s) {
   std::vector<Vec3> shift(walls);
   for (int k = 0; k < walls; ++k) shift[k] = s.wallDisplacement(k, s.time);
 
-  const int nt = s.threads;
+  const int nt = n >= kParallelItems ? s.threads : 1;
   std::vector<std::vector<int>> block(nt);
 #pragma omp parallel num_threads(nt)
   {

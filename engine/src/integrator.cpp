@@ -5,6 +5,7 @@
 // as kicks of the angular momentum in the two half steps.
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -31,49 +32,63 @@ inline void rotateAboutAxis(int k, double tau, const Vec3& inv_inertia, Vec3& L,
 
 }  // namespace
 
-void kickHalf(Simulation::State& s, double dt) {
-  const int n = s.bodyCount();
-  const double h = 0.5 * dt;
-#pragma omp parallel for num_threads(s.threads) schedule(static)
-  for (int b = 0; b < n; ++b) {
-    s.v[b] += (h * s.inv_mass[b]) * s.F[b];
-    s.L_body[b] += h * (s.q[b].conjugate() * s.T[b]);
-  }
+namespace {
+
+inline void kick(Simulation::State& s, int b, double h) {
+  s.v[b] += (h * s.inv_mass[b]) * s.F[b];
+  s.L_body[b] += h * (s.q[b].conjugate() * s.T[b]);
 }
 
-void drift(Simulation::State& s, double dt) {
-  const int n = s.bodyCount();
-#pragma omp parallel for num_threads(s.threads) schedule(static)
-  for (int b = 0; b < n; ++b) {
-    s.x[b] += dt * s.v[b];
-    Vec3& L = s.L_body[b];
-    Quat& q = s.q[b];
-    const Vec3& inv_I = s.inv_inertia[b];
-    if (s.isotropic[b]) {
-      // Equal moments (cubes, spheres): the free rotor turns rigidly about the constant omega.
-      const Vec3 omega = L * inv_I.x();
-      const double angle = omega.norm() * dt;
-      if (angle > 0) q = (q * Quat(Eigen::AngleAxisd(angle, omega.normalized()))).normalized();
-      continue;
-    }
-    rotateAboutAxis(0, 0.5 * dt, inv_I, L, q);
-    rotateAboutAxis(1, 0.5 * dt, inv_I, L, q);
-    rotateAboutAxis(2, dt, inv_I, L, q);
-    rotateAboutAxis(1, 0.5 * dt, inv_I, L, q);
-    rotateAboutAxis(0, 0.5 * dt, inv_I, L, q);
-    q.normalize();
+inline void driftBody(Simulation::State& s, int b, double dt) {
+  s.x[b] += dt * s.v[b];
+  Vec3& L = s.L_body[b];
+  Quat& q = s.q[b];
+  const Vec3& inv_I = s.inv_inertia[b];
+  if (s.isotropic[b]) {
+    // Equal moments (cubes, spheres): the free rotor turns rigidly about the constant omega.
+    const Vec3 omega = L * inv_I.x();
+    const double angle = omega.norm() * dt;
+    if (angle > 0) q = (q * Quat(Eigen::AngleAxisd(angle, omega.normalized()))).normalized();
+    return;
   }
+  rotateAboutAxis(0, 0.5 * dt, inv_I, L, q);
+  rotateAboutAxis(1, 0.5 * dt, inv_I, L, q);
+  rotateAboutAxis(2, dt, inv_I, L, q);
+  rotateAboutAxis(1, 0.5 * dt, inv_I, L, q);
+  rotateAboutAxis(0, 0.5 * dt, inv_I, L, q);
+  q.normalize();
 }
 
-void checkFinite(const Simulation::State& s) {
+inline bool finiteBody(const Simulation::State& s, int b) {
+  return s.x[b].allFinite() && s.v[b].allFinite() && s.L_body[b].allFinite() && s.q[b].coeffs().allFinite();
+}
+
+}  // namespace
+
+void kickDriftAndPlace(Simulation::State& s, double dt) {
+  const int n = s.bodyCount();
+  double moved2 = 0;
+#pragma omp parallel for num_threads(s.threads) schedule(static) reduction(max : moved2) if (n >= kParallelBodies)
+  for (int b = 0; b < n; ++b) {
+    kick(s, b, 0.5 * dt);
+    driftBody(s, b, dt);
+    moved2 = std::max(moved2, placeSpheres(s, b));
+  }
+  s.max_moved = std::sqrt(moved2);
+}
+
+void kickAndCheck(Simulation::State& s, double dt) {
   const int n = s.bodyCount();
   int bad = n;
-#pragma omp parallel for num_threads(s.threads) schedule(static) reduction(min : bad)
+#pragma omp parallel for num_threads(s.threads) schedule(static) reduction(min : bad) if (n >= kParallelBodies)
   for (int b = 0; b < n; ++b) {
-    if (!(s.x[b].allFinite() && s.v[b].allFinite() && s.L_body[b].allFinite() && s.q[b].coeffs().allFinite()))
-      bad = std::min(bad, b);
+    kick(s, b, 0.5 * dt);
+    if (!finiteBody(s, b)) bad = std::min(bad, b);
   }
-  if (bad == n) return;
+  if (bad < n) reportNonFinite(s, bad);
+}
+
+void reportNonFinite(const Simulation::State& s, int bad) {
   std::ostringstream what;
   const char* field = !s.x[bad].allFinite() ? "position" : !s.v[bad].allFinite() ? "velocity" : "rotation";
   what << "step " << s.step << ": body " << bad << " has a non-finite " << field

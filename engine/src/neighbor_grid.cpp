@@ -106,7 +106,8 @@ void buildPairList(const std::vector<Vec3>& position, const std::vector<double>&
 
   // Each thread takes a contiguous block of rows; the blocks are joined in row order, so the list is the
   // same for any thread count.
-  const int nt = std::max(1, threads > 0 ? threads : omp_get_max_threads());
+  // Small lists are built on one thread: starting threads would cost more than the work.
+  const int nt = n < 4096 ? 1 : std::max(1, threads > 0 ? threads : omp_get_max_threads());
   std::vector<std::vector<int>> block_partners(nt);
 #pragma omp parallel num_threads(nt)
   {

@@ -104,13 +104,19 @@ struct Simulation::State {
   Vec3 wallVelocity(int k, double t) const { return walls[k].motion.velocity(t) + container.velocity(t); }
 };
 
+// Below these sizes a loop runs on one thread: forking and joining threads would cost more than the work, and
+// spinning threads at barriers make a small job on a shared machine many times slower.
+inline constexpr int kParallelBodies = 128;
+inline constexpr long kParallelItems = 4096;
+
 // Stages of the time step (docs/step.md), each in its own file.
+void kickDriftAndPlace(Simulation::State& s, double dt);  // v, L += dt/2 kick; x, q drift; spheres placed
 void updateSpheres(Simulation::State& s);           // sphere world positions, body angular velocities, max_moved
+double placeSpheres(Simulation::State& s, int b);   // the same for body b; its largest squared displacement
 bool listsNeedRebuild(const Simulation::State& s);  // has any gap closed by more than the skin?
 void rebuildContactLists(Simulation::State& s);     // wrap periodic bodies, new candidate lists, history carried over
 void computeForces(Simulation::State& s);           // contact laws, then per-body sums with gravity
-void kickHalf(Simulation::State& s, double dt);     // v += F/m dt/2, L += T dt/2
-void drift(Simulation::State& s, double dt);        // x += v dt, free-rotor rotation of q and L_body
-void checkFinite(const Simulation::State& s);       // throws SimulationError naming step and body
+void kickAndCheck(Simulation::State& s, double dt); // v, L += dt/2 kick; throws SimulationError if not finite
+void reportNonFinite(const Simulation::State& s, int body);  // throws SimulationError naming step and body
 
 }  // namespace cubepack

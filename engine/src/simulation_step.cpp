@@ -11,15 +11,12 @@ void Simulation::step() {
     if (listsNeedRebuild(s)) rebuildContactLists(s);
     computeForces(s);
   }
-  kickHalf(s, dt);      // v(t + dt/2), L(t + dt/2) from F(t), T(t)
-  drift(s, dt);         // x(t + dt), q(t + dt)
+  kickDriftAndPlace(s, dt);  // v(t + dt/2), L(t + dt/2) from F(t), T(t); x(t + dt), q(t + dt); spheres follow
   s.time += dt;
   ++s.step;
-  updateSpheres(s);     // element spheres follow their bodies
   if (listsNeedRebuild(s)) rebuildContactLists(s);
-  computeForces(s);     // F(t + dt), T(t + dt)
-  kickHalf(s, dt);      // v(t + dt), L(t + dt)
-  checkFinite(s);
+  computeForces(s);          // F(t + dt), T(t + dt)
+  kickAndCheck(s, dt);       // v(t + dt), L(t + dt); stop on a non-finite state
 }
 
 void Simulation::run(long steps) {
