@@ -100,7 +100,11 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
       loose_file.job_json = job_json;
       loose_file.snapshot = snap;
       loose = analysis::analyzePacking(snap, settings);
-      writeResultFile(loose_path, loose_file, ResultAnalyses{std::nullopt, loose});
+      // Written aside and renamed, so a kill mid-write never leaves a torn loose.h5 for a resume to read.
+      auto loose_tmp = loose_path;
+      loose_tmp += ".tmp";
+      writeResultFile(loose_tmp, loose_file, ResultAnalyses{std::nullopt, loose});
+      std::filesystem::rename(loose_tmp, loose_path);
     }
     if (options.checkpoint_every > 0 &&
         std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= options.checkpoint_every) {
