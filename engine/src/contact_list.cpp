@@ -73,6 +73,8 @@ void buildWallCandidates(Simulation::State& s) {
   s.wc_out.assign(s.wc_sphere.size(), ContactOutput{});
 }
 
+}  // namespace
+
 // For each body, its contact entries in a fixed order (pairs by index, then walls): a counting sort.
 void buildIncidence(Simulation::State& s) {
   const int bodies = s.bodyCount();
@@ -92,7 +94,6 @@ void buildIncidence(Simulation::State& s) {
   for (std::size_t c = 0; c < s.wc_sphere.size(); ++c) s.incident[fill[s.s_body[s.wc_sphere[c]]]++] = -1 - static_cast<int>(c);
 }
 
-}  // namespace
 
 bool listsNeedRebuild(const Simulation::State& s) {
   if (!s.list_current) return true;
@@ -104,6 +105,8 @@ bool listsNeedRebuild(const Simulation::State& s) {
   // displacement plus the wall's.
   return 2 * moved >= s.skin_length || moved + wall_moved >= s.skin_length;
 }
+
+namespace {
 
 // Bodies that left the periodic cell come back in at the other side, with their spheres.
 void wrapPeriodicBodies(Simulation::State& s) {
@@ -120,8 +123,23 @@ void wrapPeriodicBodies(Simulation::State& s) {
   }
 }
 
+// The skin for the coming lists: wide enough that the fastest sphere needs about kStepsPerBuild steps to use
+// it up, never below the base skin nor above the widest. A falling pour rebuilds far less often so; a dense
+// bed keeps the base skin. Which pairs the lists hold never changes the forces, only the cost.
+double adaptiveSkin(const Simulation::State& s) {
+  constexpr double kStepsPerBuild = 20;
+  const int n = s.bodyCount();
+  double fastest = 0;
+  for (int b = 0; b < n; ++b)
+    fastest = std::max(fastest, s.v[b].norm() + s.w[b].norm() * s.shapes[s.shape[b]].bounding_radius);
+  return std::clamp(2 * fastest * s.settings.time_step * kStepsPerBuild, s.base_skin, s.max_skin);
+}
+
+}  // namespace
+
 void rebuildContactLists(Simulation::State& s) {
   wrapPeriodicBodies(s);
+  s.skin_length = adaptiveSkin(s);
   PairList pairs;
   buildPairList(s.s_pos, s.s_radius, s.s_body, s.skin_length, s.threads, pairs, s.periodicity);
   std::vector<Vec3> history;

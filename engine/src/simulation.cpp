@@ -61,11 +61,16 @@ int Simulation::addBody(const BodyInit& body) {
     s.s_pos_at_build.push_back(body.position);
   }
   s.sphere_begin.push_back(s.sphereCount());
-  const double r_min = *std::min_element(s.s_radius.begin(), s.s_radius.end());
-  const double r_max = *std::max_element(s.s_radius.begin(), s.s_radius.end());
-  s.skin_length = s.settings.skin * r_min;
+  for (std::size_t k = 0; k < t.radii.size(); ++k)
+    if (t.surface[k]) {
+      s.min_sphere_radius = std::min(s.min_sphere_radius, t.radii[k]);
+      s.max_sphere_radius = std::max(s.max_sphere_radius, t.radii[k]);
+    }
+  const double r_min = s.min_sphere_radius, r_max = s.max_sphere_radius;
+  s.base_skin = s.skin_length = s.settings.skin * r_min;
+  s.max_skin = std::max(s.base_skin, 2 * r_min);
   for (int k = 0; k < 3; ++k)
-    if (s.periodicity.periodic[k] && s.periodicity.length[k] < 2 * (2 * r_max + s.skin_length))
+    if (s.periodicity.periodic[k] && s.periodicity.length[k] < 2 * (2 * r_max + s.max_skin))
       throw std::invalid_argument("periodic length shorter than twice the contact range");
   setBodyState(b, body.position, body.orientation, body.velocity, body.angular_velocity);
   return b;
@@ -242,18 +247,16 @@ Simulation::DynamicState Simulation::dynamicState() const {
   d.F_contact = s.F_contact;
   d.q = s.q;
   d.forces_current = s.forces_current;
-  for (std::size_t p = 0; p < s.pair_history.size(); ++p)
-    if (!s.pair_history[p].isZero()) {
-      d.pair_sphere_i.push_back(s.pair_i[p]);
-      d.pair_sphere_j.push_back(s.pairs.partner[p]);
-      d.pair_history.push_back(s.pair_history[p]);
-    }
-  for (std::size_t c = 0; c < s.wc_history.size(); ++c)
-    if (!s.wc_history[c].isZero()) {
-      d.wall_sphere.push_back(s.wc_sphere[c]);
-      d.wall_index.push_back(s.wc_wall[c]);
-      d.wall_history.push_back(s.wc_history[c]);
-    }
+  d.pair_sphere_i = s.pair_i;
+  d.pair_sphere_j = s.pairs.partner;
+  d.pair_history = s.pair_history;
+  d.wall_sphere = s.wc_sphere;
+  d.wall_index = s.wc_wall;
+  d.wall_history = s.wc_history;
+  d.sphere_position_at_build = s.s_pos_at_build;
+  d.wall_shift_at_build = s.wall_shift_at_build;
+  d.skin_length = s.skin_length;
+  d.lists_current = s.list_current;
   return d;
 }
 
@@ -273,15 +276,24 @@ void Simulation::restoreDynamicState(const DynamicState& d) {
   s.T = d.T;
   s.F_contact = d.F_contact;
   s.q = d.q;
-  // The saved contacts become the current lists, so the next rebuild carries their history over; the step
-  // after a restore always rebuilds, which changes nothing but the rebuild count.
+  // The saved lists become the current ones, with where they were built, so they are rebuilt when they
+  // would have been.
   const int spheres = s.sphereCount();
+  const bool lists_fit = d.sphere_position_at_build.size() == std::size_t(spheres) &&
+                         d.wall_shift_at_build.size() == s.walls.size();
   s.pairs.row_start.assign(spheres + 1, 0);
   s.pairs.partner = d.pair_sphere_j;
-  for (int i : d.pair_sphere_i) {
-    if (i < 0 || i >= spheres) throw std::invalid_argument("checkpoint contact refers to an unknown sphere");
+  for (std::size_t p = 0; p < d.pair_sphere_i.size(); ++p) {
+    const int i = d.pair_sphere_i[p];
+    if (i < 0 || i >= spheres || d.pair_sphere_j[p] < 0 || d.pair_sphere_j[p] >= spheres ||
+        (p > 0 && i < d.pair_sphere_i[p - 1]))
+      throw std::invalid_argument("checkpoint contact list does not fit the job's spheres");
     ++s.pairs.row_start[i + 1];
   }
+  for (std::size_t c = 0; c < d.wall_sphere.size(); ++c)
+    if (d.wall_sphere[c] < 0 || d.wall_sphere[c] >= spheres || d.wall_index[c] < 0 ||
+        d.wall_index[c] >= static_cast<int>(s.walls.size()))
+      throw std::invalid_argument("checkpoint wall contact does not fit the job's walls");
   for (int i = 0; i < spheres; ++i) s.pairs.row_start[i + 1] += s.pairs.row_start[i];
   s.pair_i = d.pair_sphere_i;
   s.pair_history = d.pair_history;
@@ -290,10 +302,16 @@ void Simulation::restoreDynamicState(const DynamicState& d) {
   s.wc_wall = d.wall_index;
   s.wc_history = d.wall_history;
   s.wc_out.assign(s.wc_sphere.size(), ContactOutput{});
-  s.incident_start.clear();
-  s.incident.clear();
+  if (lists_fit && d.lists_current) {
+    s.s_pos_at_build = d.sphere_position_at_build;
+    s.wall_shift_at_build = d.wall_shift_at_build;
+    s.skin_length = d.skin_length;
+    buildIncidence(s);
+    s.list_current = true;
+  } else {
+    s.list_current = false;
+  }
   updateSpheres(s);
-  s.list_current = false;
   s.forces_current = d.forces_current;
 }
 

@@ -52,7 +52,11 @@ struct Simulation::State {
   bool forces_current = false;   ///< F and T belong to the current positions
   bool list_current = false;     ///< the contact lists cover the current positions
 
-  double skin_length = 0;        ///< Verlet skin (m)
+  double min_sphere_radius = 1e300;  ///< smallest surface element radius (m)
+  double max_sphere_radius = 0;      ///< largest (m)
+  double skin_length = 0;        ///< Verlet skin of the current lists (m)
+  double base_skin = 0;          ///< the skin of slow beds: settings.skin x smallest element radius (m)
+  double max_skin = 0;           ///< the widest skin, for fast flows: twice the smallest element radius (m)
 
   std::vector<ShapeTemplate> shapes;
 
@@ -115,6 +119,7 @@ void updateSpheres(Simulation::State& s);           // sphere world positions, b
 double placeSpheres(Simulation::State& s, int b);   // the same for body b; its largest squared displacement
 bool listsNeedRebuild(const Simulation::State& s);  // has any gap closed by more than the skin?
 void rebuildContactLists(Simulation::State& s);     // wrap periodic bodies, new candidate lists, history carried over
+void buildIncidence(Simulation::State& s);          // each body's contacts in a fixed order
 void computeForces(Simulation::State& s);           // contact laws, then per-body sums with gravity
 void kickAndCheck(Simulation::State& s, double dt); // v, L += dt/2 kick; throws SimulationError if not finite
 void reportNonFinite(const Simulation::State& s, int body);  // throws SimulationError naming step and body

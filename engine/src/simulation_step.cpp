@@ -6,17 +6,20 @@ namespace cubepack {
 void Simulation::step() {
   State& s = *s_;
   const double dt = s.settings.time_step;
-  if (!s.forces_current) {  // first step, or the state was changed from outside
-    updateSpheres(s);
-    if (listsNeedRebuild(s)) rebuildContactLists(s);
-    computeForces(s);
-  }
+  if (!s.forces_current) evaluateForces();  // first step, or the state was changed from outside
   kickDriftAndPlace(s, dt);  // v(t + dt/2), L(t + dt/2) from F(t), T(t); x(t + dt), q(t + dt); spheres follow
   s.time += dt;
   ++s.step;
   if (listsNeedRebuild(s)) rebuildContactLists(s);
   computeForces(s);          // F(t + dt), T(t + dt)
   kickAndCheck(s, dt);       // v(t + dt), L(t + dt); stop on a non-finite state
+}
+
+void Simulation::evaluateForces() {
+  State& s = *s_;
+  updateSpheres(s);
+  if (listsNeedRebuild(s)) rebuildContactLists(s);
+  computeForces(s);
 }
 
 void Simulation::run(long steps) {

@@ -64,6 +64,10 @@ void writeCheckpointGroup(const H5::Group& group, const Checkpoint& checkpoint) 
   writeArray(dynamics, "wall_sphere", d.wall_sphere, "-");
   writeArray(dynamics, "wall_index", d.wall_index, "-");
   writeVectors(dynamics, "wall_history", d.wall_history, "m");
+  writeVectors(dynamics, "sphere_position_at_build", d.sphere_position_at_build, "m");
+  writeVectors(dynamics, "wall_shift_at_build", d.wall_shift_at_build, "m");
+  writeAttribute(dynamics, "skin_length", d.skin_length, "m");
+  writeAttribute(dynamics, "lists_current", static_cast<long>(d.lists_current));
 
   writeSeries(group.createGroup("series"), checkpoint.series);
 }
@@ -105,6 +109,10 @@ Checkpoint readCheckpointGroup(const H5::Group& group) {
   d.wall_sphere = readArray<int>(dynamics, "wall_sphere");
   d.wall_index = readArray<int>(dynamics, "wall_index");
   d.wall_history = readVectors(dynamics, "wall_history");
+  d.sphere_position_at_build = readVectors(dynamics, "sphere_position_at_build");
+  d.wall_shift_at_build = readVectors(dynamics, "wall_shift_at_build");
+  d.skin_length = readDoubleAttribute(dynamics, "skin_length");
+  d.lists_current = readLongAttribute(dynamics, "lists_current") != 0;
 
   const std::size_t bodies = d.x.size();
   for (std::size_t n : {d.q.size(), d.v.size(), d.L_body.size(), d.F.size(), d.T.size(), d.F_contact.size()}) {

@@ -140,6 +140,7 @@ RunSummary runExplicitJob(PreparedJob& job, const std::filesystem::path& out_dir
   TrajectoryWriter trajectory(out_dir / "trajectory.csv");
   auto& simulation = job.simulation;
   const long every = job.config.record.every_steps;
+  simulation.evaluateForces();  // so that fc of the step-0 record is the contact force at the start
   trajectory.write(simulation);
   for (long n = 1; n <= job.steps; ++n) {
     simulation.step();

@@ -79,6 +79,9 @@ class Simulation {
   /// Advance by one time step (velocity Verlet; see docs/step.md). Throws SimulationError on a non-finite state.
   void step();
   void run(long steps);
+  /// Bring sphere positions, contact lists and forces up to date with the current state without stepping
+  /// (the first step does it anyway); contactForce() and contacts() then describe step 0.
+  void evaluateForces();
 
   double time() const;
   long stepCount() const;
@@ -112,17 +115,21 @@ class Simulation {
   Overlap largestOverlap();
 
   /// Everything that evolves, for checkpoints: restoring it into a Simulation set up with the same shapes,
-  /// bodies and walls continues the run bit for bit.
+  /// bodies and walls continues the run bit for bit, down to when the contact lists are rebuilt.
   struct DynamicState {
     double time = 0;
     long step = 0;
     StepStats stats;
     std::vector<Vec3> x, v, L_body, F, T, F_contact;
     std::vector<Quat> q;
-    std::vector<int> pair_sphere_i, pair_sphere_j;  ///< contacts with tangential history (sphere indices)
-    std::vector<Vec3> pair_history;
-    std::vector<int> wall_sphere, wall_index;
-    std::vector<Vec3> wall_history;
+    std::vector<int> pair_sphere_i, pair_sphere_j;  ///< the candidate pairs (sphere indices), in list order
+    std::vector<Vec3> pair_history;                 ///< their tangential history (m)
+    std::vector<int> wall_sphere, wall_index;       ///< the sphere-wall candidates
+    std::vector<Vec3> wall_history;                 ///< (m)
+    std::vector<Vec3> sphere_position_at_build;     ///< where the spheres were when the lists were built (m)
+    std::vector<Vec3> wall_shift_at_build;          ///< where the walls were then (m)
+    double skin_length = 0;                         ///< the lists' skin (m)
+    bool lists_current = false;
     bool forces_current = false;
   };
   DynamicState dynamicState() const;
