@@ -52,7 +52,12 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
 
   if (options.resume) {
     const Checkpoint checkpoint = readCheckpoint(checkpoint_path);
-    if (nlohmann::json::parse(checkpoint.job_json) != document)
+    // The thread count may change on resuming: results do not depend on it.
+    auto withoutThreads = [](nlohmann::json j) {
+      j.erase("threads");
+      return j;
+    };
+    if (withoutThreads(nlohmann::json::parse(checkpoint.job_json)) != withoutThreads(document))
       throw std::runtime_error(checkpoint_path.string() + " belongs to another job (its job.json differs)");
     packing.restore(checkpoint.protocol, checkpoint.dynamics);
     series = checkpoint.series;
