@@ -162,7 +162,8 @@ json withoutTimings(json summary) {
   return summary;
 }
 
-TEST_F(Resume, KilledJobResumedFromItsCheckpointEndsBitForBitAsAnUnbrokenRun) {
+// Three whole jobs: 26 s in Release, minutes under the sanitizers, so it runs in the Release suite only.
+TEST_F(Resume, KilledJobResumedFromItsCheckpointEndsBitForBitSlow) {
   const auto job = write("job.json", smallJob()).string();
   const auto a = dir_ / "a", b = dir_ / "b";
 
