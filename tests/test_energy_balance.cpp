@@ -1,4 +1,4 @@
-// Energy never increases without input (PHYSICS.md §2-3): a bed of spheres bouncing in a box of plane walls
+// Energy never increases without input (docs/physics.md §2-3): a bed of spheres bouncing in a box of plane walls
 // with normal damping and rolling friction. The total energy is kinetic + gravitational + the elastic energy
 // stored in the Hertz contacts, (2/5) F_cn delta = (8/15) E* sqrt(Rbar) delta^(5/2) per contact: without that
 // last term kinetic + potential energy rises every time a contact unloads.

@@ -1,4 +1,4 @@
-// Free rotation of a rigid asymmetric multi-sphere body (PHYSICS.md §3: rotation with the full body-frame
+// Free rotation of a rigid asymmetric multi-sphere body (docs/physics.md §3: rotation with the full body-frame
 // inertia). Without forces, kinetic energy and world-frame angular momentum are invariants; rotation about the
 // axis of intermediate moment is unstable (the tennis-racket theorem), about the largest and smallest stable.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Elastic Hertz impact (PHYSICS.md §2, normal elastic term) against its closed form: sphere-sphere head-on
+// Elastic Hertz impact (docs/physics.md §2, normal elastic term) against its closed form: sphere-sphere head-on
 // and sphere-wall, no damping (e = 1), at two impact speeds and two time steps.
 //
 // With F = K delta^(3/2), K = (4/3) E* sqrt(Rbar), and reduced mass mbar, energy conservation gives

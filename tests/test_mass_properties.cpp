@@ -1,4 +1,4 @@
-// Mass properties of shape templates (PHYSICS.md §1): the solid model's closed forms, the union integration
+// Mass properties of shape templates (docs/physics.md §1): the solid model's closed forms, the union integration
 // against single-sphere and two-sphere closed forms and its error estimate, convergence of a fine cube lattice
 // to the solid cube, and which lattice spheres are surface spheres.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Neighbour search on the cell grid (PHYSICS.md §3: cost linear in the number of spheres) against brute force.
+// Neighbour search on the cell grid (docs/physics.md §3: cost linear in the number of spheres) against brute force.
 // The list must hold exactly the pairs i < j of different owners with |x_i - x_j| < r_i + r_j + skin, rows in
 // ascending order, and be identical for one and two threads.
 #include <gtest/gtest.h>

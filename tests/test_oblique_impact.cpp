@@ -1,10 +1,10 @@
-// Oblique impact of a sphere on a wall (PHYSICS.md §2, tangential terms).
+// Oblique impact of a sphere on a wall (docs/physics.md §2, tangential terms).
 //
 // Gross sliding: when the contact point slides throughout, rigid-body Coulomb impact theory gives, for a solid
 // sphere (I = 2/5 m R^2) with normal impulse J_n = m (1 + e) v_n,
 //   dv_t = -mu (1 + e) v_n,   d(omega) = (5/2) mu (1 + e) v_n / R,
 // the spin turning the sphere towards rolling. By default the engine caps sliding friction at mu |F_cn|, the
-// Hertz part of the normal force (the paper's form, PHYSICS.md §2); then the friction impulse is mu J_cn,
+// Hertz part of the normal force (the paper's form, docs/physics.md §2); then the friction impulse is mu J_cn,
 // J_cn = int F_cn dt while the contact presses (1.370 m v_n for e = 0.5 instead of 1.5 m v_n). With CoulombLimit::Total the cap is mu times
 // the total normal force and the theory above holds with damping too. Without damping the two agree.
 //

@@ -1,4 +1,4 @@
-// Resting contacts of cubes (PHYSICS.md §1-2 with the default material): a cube dropped at a random tilt comes
+// Resting contacts of cubes (docs/physics.md §1-2 with the default material): a cube dropped at a random tilt comes
 // to rest on a face, and an aligned column of five cubes on a floor stands still.
 #include <gtest/gtest.h>
 
@@ -75,7 +75,7 @@ TEST(Resting, DroppedCubeSettlesOnAFace) {
     EXPECT_NEAR(height / (kEdge / 2), 1.0, 0.02) << "drop " << drop;
     EXPECT_LT(ke, 1e-6 * m * kG * kEdge) << "drop " << drop;
     // The largest overlap is printed, not bounded: with the soft default E a corner impact at 0.77 m/s
-    // overlaps by Hertz's (15 m v^2 / (16 E* sqrt(r)))^(2/5) ~ 0.4 mm = 4% of a, above the 1% PHYSICS.md aims
+    // overlaps by Hertz's (15 m v^2 / (16 E* sqrt(r)))^(2/5) ~ 0.4 mm = 4% of a, above the 1% docs/physics.md aims
     // at for gentle pours.
   }
 }

@@ -1,4 +1,4 @@
-// Coefficient of restitution of the delta^(1/4) dashpot (PHYSICS.md §2, normal damping) and the map between
+// Coefficient of restitution of the delta^(1/4) dashpot (docs/physics.md §2, normal damping) and the map between
 // c_n and e (damping_from_restitution.hpp).
 //
 // With F = K delta^(3/2) + 3 c_n sqrt(mbar K) delta^(1/4) d(delta)/dt (K = (4/3) E* sqrt(Rbar)), scaling

@@ -1,4 +1,4 @@
-// Rolling friction (PHYSICS.md §2, constant directional torque M_r = -mu_r Rbar |F_cn| w_t/|w_t|).
+// Rolling friction (docs/physics.md §2, constant directional torque M_r = -mu_r Rbar |F_cn| w_t/|w_t|).
 //
 // A solid sphere rolling without slip on a floor: friction f at the contact and the rolling torque give
 //   m dv/dt = f,   I d(omega)/dt = -R f - mu_r R m g,   v = omega R,

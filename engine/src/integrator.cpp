@@ -1,5 +1,5 @@
 // Velocity Verlet for translation; for rotation a symplectic splitting of the free rigid body
-// (PHYSICS.md §3): the free rotor H = sum_k L_k^2 / (2 I_k) is split into its three terms, each of which is
+// (docs/physics.md §3): the free rotor H = sum_k L_k^2 / (2 I_k) is split into its three terms, each of which is
 // an exact rotation about one principal axis, composed symmetrically as R1(h/2) R2(h/2) R3(h) R2(h/2) R1(h/2).
 // It conserves |L| exactly and the energy of a free asymmetric body to O(h^2) with no drift; torques enter
 // as kicks of the angular momentum in the two half steps.

@@ -1,4 +1,4 @@
-// "time_step": "auto" (PHYSICS.md §3).
+// "time_step": "auto" (docs/physics.md §3).
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-// The cubepack executable: subcommands like git's (ARCHITECTURE.md, "The executable").
+// The cubepack executable: subcommands like git's (docs/architecture.md, "The executable").
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// The contact law of one element-sphere contact (PHYSICS.md §2): Hertz normal force with a delta^(1/4)
+// The contact law of one element-sphere contact (docs/physics.md §2): Hertz normal force with a delta^(1/4)
 // dashpot, Mindlin-Deresiewicz tangential force with history and the Coulomb limit, constant directional
 // rolling torque. A pure function of the contact's kinematics and its tangential history.
 #include "cubepack/material.hpp"

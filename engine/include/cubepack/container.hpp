@@ -1,5 +1,5 @@
 #pragma once
-// The container a bed is poured into (PHYSICS.md §4), described at rest; it may vibrate as a whole.
+// The container a bed is poured into (docs/physics.md §4), described at rest; it may vibrate as a whole.
 namespace cubepack {
 
 struct ContainerSpec {

@@ -4,7 +4,7 @@
 
 namespace cubepack {
 
-/// A material as a job names it. Damping is given either as c_n/c_t (the paper's form, PHYSICS.md §2)
+/// A material as a job names it. Damping is given either as c_n/c_t (the paper's form, docs/physics.md §2)
 /// or as a coefficient of restitution, which is mapped to c_n (see damping_from_restitution.hpp).
 struct Material {
   double density = 2500.0;            ///< density (kg/m^3)
@@ -30,7 +30,7 @@ struct PairParameters {
 
 /// What the Coulomb limit of sliding friction is taken on.
 enum class CoulombLimit {
-  Elastic,  ///< mu_s |F_cn|, the Hertz part alone (the paper's form, PHYSICS.md §2)
+  Elastic,  ///< mu_s |F_cn|, the Hertz part alone (the paper's form, docs/physics.md §2)
   Total,    ///< mu_s times the total normal force with its damping, as rigid-body impact theory has it
 };
 

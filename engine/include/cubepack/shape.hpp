@@ -1,5 +1,5 @@
 #pragma once
-// Multi-sphere shape templates and their mass properties (PHYSICS.md §1).
+// Multi-sphere shape templates and their mass properties (docs/physics.md §1).
 #include <string>
 #include <vector>
 

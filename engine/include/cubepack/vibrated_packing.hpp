@@ -1,5 +1,5 @@
 #pragma once
-// The vibrated-packing protocol (PHYSICS.md §5): pour -> vibrate -> relax, with a progress record every few
+// The vibrated-packing protocol (docs/physics.md §5): pour -> vibrate -> relax, with a progress record every few
 // steps. Knows nothing of files: the job runner writes what it reports.
 #include <array>
 #include <cstdint>
@@ -56,7 +56,7 @@ struct PackingJob {
 enum class Phase { Pour, Vibrate, Relax, Done };
 [[nodiscard]] const char* phaseName(Phase phase);
 
-/// One progress record (PHYSICS.md §6).
+/// One progress record (docs/physics.md §6).
 struct ProgressRecord {
   long step = 0;
   double time = 0;                   ///< (s)

@@ -9,7 +9,7 @@
 
 namespace cubepack {
 
-/// Sinusoidal motion u(t) = A sin(2 pi f t + phase) along a direction (PHYSICS.md §4).
+/// Sinusoidal motion u(t) = A sin(2 pi f t + phase) along a direction (docs/physics.md §4).
 struct SinusoidalMotion {
   Vec3 axis = Vec3::UnitZ();  ///< unit direction of motion (-)
   double amplitude = 0;       ///< A (m)

@@ -26,7 +26,7 @@ struct CubaticForm {
   Mat3 m2 = Mat3::Zero();      // sum of u u^T
   double cubes = 0;
 
-  // P4(n) for unit n, eq. of PHYSICS.md §6: (1/(14N)) sum [35 (u.n)^4 - 30 (u.n)^2 + 3].
+  // P4(n) for unit n, eq. of docs/physics.md §6: (1/(14N)) sum [35 (u.n)^4 - 30 (u.n)^2 + 3].
   double value(const Vec3& n) const {
     double t4 = 0;
     for (int a = 0; a < 3; ++a)

@@ -1,5 +1,5 @@
 #pragma once
-// Bed height (PHYSICS.md §6, used by the sampling region and the whole-bed density): the mean over a grid of
+// Bed height (docs/physics.md §6, used by the sampling region and the whole-bed density): the mean over a grid of
 // x-y columns of the highest point of particle material in each column, measured from the floor.
 #include "cubepack/snapshot.hpp"
 

@@ -1,5 +1,5 @@
 #pragma once
-// Contact types between two cubes (PHYSICS.md §6): face-face, edge-face, vertex-face, edge-edge, classified from
+// Contact types between two cubes (docs/physics.md §6): face-face, edge-face, vertex-face, edge-edge, classified from
 // the set of active element contacts between the pair and the contact normal in both body frames.
 #include <array>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Coordination number (PHYSICS.md §6): per body, the number of distinct other bodies it touches through at least
+// Coordination number (docs/physics.md §6): per body, the number of distinct other bodies it touches through at least
 // one element contact; walls are counted apart.
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Orientational order of cubes (PHYSICS.md §6): tilt of the axis nearest z, the cubatic order parameter P4 and
+// Orientational order of cubes (docs/physics.md §6): tilt of the axis nearest z, the cubatic order parameter P4 and
 // the nematic order parameter S2 of the axes nearest z.
 #include <array>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-// Everything PHYSICS.md §6 measures of one packing, from a Snapshot alone (docs/analysis.md).
+// Everything docs/physics.md §6 measures of one packing, from a Snapshot alone (docs/analysis.md).
 #include "cubepack/analysis/bed_height.hpp"
 #include "cubepack/analysis/contact_types.hpp"
 #include "cubepack/analysis/coordination.hpp"

@@ -1,5 +1,5 @@
 #pragma once
-// Packing density (PHYSICS.md §6): the solid fraction of the sampling region by point sampling against the true
+// Packing density (docs/physics.md §6): the solid fraction of the sampling region by point sampling against the true
 // particle solids and against their sphere envelopes; and the whole-bed density.
 #include <cstdint>
 

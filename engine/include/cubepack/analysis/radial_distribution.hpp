@@ -1,5 +1,5 @@
 #pragma once
-// Radial distribution function g(r) of body centres in the sampling region (PHYSICS.md §6), normalised by the
+// Radial distribution function g(r) of body centres in the sampling region (docs/physics.md §6), normalised by the
 // ideal-gas count in each shell.
 #include <vector>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The sampling region of PHYSICS.md §6: a box (or cylinder) inset from the side walls and the floor and ending
+// The sampling region of docs/physics.md §6: a box (or cylinder) inset from the side walls and the floor and ending
 // below the bed's top surface, over which density, coordination, RDF and orientation are measured.
 #include "cubepack/snapshot.hpp"
 

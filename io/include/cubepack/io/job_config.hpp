@@ -1,7 +1,7 @@
 #pragma once
 // A job as its JSON file gives it, read into typed structs with every default filled in, and written back.
 //
-// Two kinds of job (ARCHITECTURE.md, "A job"): a vibrated-packing job (sections particle, container, pour,
+// Two kinds of job (docs/architecture.md, "A job"): a vibrated-packing job (sections particle, container, pour,
 // vibration, relax, output), and an explicit-body job, which lists bodies and walls and runs for a duration,
 // recording trajectory.csv. A job that lists bodies is an explicit-body job. Each top-level section has its
 // own reader in job_config.cpp, so a new section is one more reader and one more entry in the table.
@@ -42,7 +42,7 @@ struct OutputConfig {
   long probe_samples = 20000;     ///< density sample points of a progress record (-)
 };
 
-/// The vibrated-packing part of a job (PHYSICS.md §4-5).
+/// The vibrated-packing part of a job (docs/physics.md §4-5).
 struct PackingConfig {
   ShapeSpec particle;                  ///< shape; default a cube of 10 mm, 4 spheres per edge, r = a/6
   int count = 500;                     ///< particles (-)

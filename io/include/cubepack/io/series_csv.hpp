@@ -1,5 +1,5 @@
 #pragma once
-// series.csv: one row per progress record (PHYSICS.md §6). Columns (the header): step, time (s), phase (its
+// series.csv: one row per progress record (docs/physics.md §6). Columns (the header): step, time (s), phase (its
 // name), density and density_error (-), mean_cn (-), kinetic_energy (J), bed_height (m), container_dx,
 // container_dy, container_dz (container displacement, m). Numbers are written with 17 significant digits, so
 // the file holds the records exactly.

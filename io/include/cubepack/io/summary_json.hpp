@@ -1,5 +1,5 @@
 #pragma once
-// summary.json: the headline numbers of a finished vibrated-packing job (ARCHITECTURE.md, "A job's outputs").
+// summary.json: the headline numbers of a finished vibrated-packing job (docs/architecture.md, "A job's outputs").
 // Non-finite numbers (an empty sampling region gives NaN) are written as null; `units` maps each field to its
 // unit.
 #include <string>

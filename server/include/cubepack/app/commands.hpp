@@ -8,7 +8,7 @@
 
 namespace cubepack {
 
-/// Exit codes of the executable (ARCHITECTURE.md, "The executable").
+/// Exit codes of the executable (docs/architecture.md, "The executable").
 enum ExitCode : int { kExitOk = 0, kExitFailure = 1, kExitBadInput = 2 };
 
 struct RunOptions {

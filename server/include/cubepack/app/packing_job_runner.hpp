@@ -1,5 +1,5 @@
 #pragma once
-// Runs a vibrated-packing job (pour -> vibrate -> relax) and writes its outputs (ARCHITECTURE.md, "A job's
+// Runs a vibrated-packing job (pour -> vibrate -> relax) and writes its outputs (docs/architecture.md, "A job's
 // outputs"): job.json, series.csv as records come, checkpoint.h5 every few minutes of wall time, and at the end
 // summary.json and result.h5. The CLI and the server both call it.
 #include <filesystem>
