@@ -15,38 +15,13 @@
 
 #include "cubepack/app/explicit_job_runner.hpp"
 
+#include "cli_support.hpp"
+
 namespace {
 
+using namespace cli_support;
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-struct Outcome {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
-/// The path in single quotes for the shell.
-std::string quoted(const fs::path& path) {
-  std::string out = path.string();
-  out.insert(out.begin(), '\'');
-  out.push_back('\'');
-  return out;
-}
 
 class Cli : public testing::Test {
  protected:
@@ -62,14 +37,7 @@ class Cli : public testing::Test {
 
   /// Run `cubepack ARGS` in the test's folder, with `environment` ("NAME=value ...") set.
   Outcome cubepack(const std::string& args, const std::string& environment = "") {
-    const std::string command = "cd " + quoted(dir_) + " && " + environment + " " + quoted(CUBEPACK_BINARY) + " " + args + " > " +
-                                quoted(dir_ / "stdout") + " 2> " + quoted(dir_ / "stderr");
-    const int status = std::system(command.c_str());
-    Outcome o;
-    o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    o.out = readText(dir_ / "stdout");
-    o.err = readText(dir_ / "stderr");
-    return o;
+    return runIn(dir_, CUBEPACK_BINARY, args, environment);
   }
 
   fs::path writeText(const std::string& name, const std::string& text) {

@@ -16,46 +16,13 @@
 
 #include "cubepack/io/result_file.hpp"
 
+#include "cli_support.hpp"
+
 namespace {
 
+using namespace cli_support;
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-struct Outcome {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
-/// The comma-separated fields of a line.
-std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::istringstream in(line);
-  for (std::string field; std::getline(in, field, ',');) out.push_back(field);
-  return out;
-}
-
-/// The path in single quotes for the shell.
-std::string quoted(const fs::path& path) {
-  std::string out = path.string();
-  out.insert(out.begin(), '\'');
-  out.push_back('\'');
-  return out;
-}
 
 bool contains(const std::string& text, const std::string& word) { return text.find(word) != std::string::npos; }
 
@@ -72,16 +39,7 @@ class PackingCli : public testing::Test {
   }
 
   /// Run `cubepack ARGS` in the test's folder.
-  Outcome cubepack(const std::string& args) {
-    const std::string command = "cd " + quoted(dir_) + " && " + quoted(CUBEPACK_BINARY) + " " + args + " > " +
-                                quoted(dir_ / "stdout") + " 2> " + quoted(dir_ / "stderr");
-    const int status = std::system(command.c_str());
-    Outcome o;
-    o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    o.out = readText(dir_ / "stdout");
-    o.err = readText(dir_ / "stderr");
-    return o;
-  }
+  Outcome cubepack(const std::string& args) { return runIn(dir_, CUBEPACK_BINARY, args); }
 
   fs::path write(const std::string& name, const json& job) {
     const auto path = dir_ / name;

@@ -24,34 +24,15 @@
 #include "cubepack/io/checkpoint_file.hpp"
 #include "cubepack/io/result_file.hpp"
 
+#include "cli_support.hpp"
+
 extern char** environ;
 
 namespace {
 
+using namespace cli_support;
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-std::string readText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::vector<std::string> lines(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
-/// The comma-separated fields of a line.
-std::vector<std::string> fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::istringstream in(line);
-  for (std::string field; std::getline(in, field, ',');) out.push_back(field);
-  return out;
-}
 
 bool sameBits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
@@ -72,12 +53,6 @@ std::size_t bitDifferences(const std::vector<Item>& a, const std::vector<Item>& 
   for (std::size_t i = 0; i < a.size(); ++i) n += !sameBits(a[i], b[i]);
   return n;
 }
-
-struct Outcome {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
 
 class Resume : public testing::Test {
  protected:

@@ -1,0 +1,66 @@
+#pragma once
+// What the tests that drive the cubepack executable share: reading its output files and running it.
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace cli_support {
+
+namespace fs = std::filesystem;
+
+/// Exit code and output of one run of the executable.
+struct Outcome {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+inline std::string readText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+inline std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+/// The comma-separated fields of a line.
+inline std::vector<std::string> fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::istringstream in(line);
+  for (std::string field; std::getline(in, field, ',');) out.push_back(field);
+  return out;
+}
+
+/// The path in single quotes for the shell.
+inline std::string quoted(const fs::path& path) {
+  std::string out = path.string();
+  out.insert(out.begin(), '\'');
+  out.push_back('\'');
+  return out;
+}
+
+/// Run `binary ARGS` in `dir` with `environment` ("NAME=value ...") set; its output goes to dir/stdout, dir/stderr.
+inline Outcome runIn(const fs::path& dir, const fs::path& binary, const std::string& args,
+                     const std::string& environment = "") {
+  const std::string command = "cd " + quoted(dir) + " && " + environment + " " + quoted(binary) + " " + args + " > " +
+                              quoted(dir / "stdout") + " 2> " + quoted(dir / "stderr");
+  const int status = std::system(command.c_str());
+  Outcome o;
+  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.out = readText(dir / "stdout");
+  o.err = readText(dir / "stderr");
+  return o;
+}
+
+}  // namespace cli_support
