@@ -53,7 +53,11 @@ void sphereWallForces(Simulation::State& s, double& max_overlap) {
   if (contacts == 0) return;
   const double dt = s.settings.time_step;
   const std::size_t walls = s.walls.size();
-  std::vector<Vec3> shift(walls), wall_velocity(walls);
+  // Kept in the state so the step allocates nothing.
+  std::vector<Vec3>& shift = s.wall_shift_now;
+  std::vector<Vec3>& wall_velocity = s.wall_velocity_now;
+  shift.resize(walls);
+  wall_velocity.resize(walls);
   for (std::size_t k = 0; k < walls; ++k) {
     shift[k] = s.wallDisplacement(int(k), s.time);
     wall_velocity[k] = s.wallVelocity(int(k), s.time);

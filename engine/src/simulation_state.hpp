@@ -85,6 +85,7 @@ struct Simulation::State {
   std::vector<WallGeometry> walls;
   ContainerMotion container;                 ///< moves every wall
   std::vector<Vec3> wall_shift_at_build;     ///< displacement of each wall when the lists were built
+  std::vector<Vec3> wall_shift_now, wall_velocity_now;  ///< each wall's displacement and velocity this step
   Periodicity periodicity;
 
   // Sphere-sphere candidate pairs (within the skin) with their tangential history and outputs.
