@@ -12,6 +12,13 @@ packages=(
   libgtest-dev
   libhdf5-dev
   python3-h5py
+  libcpp-httplib-dev
+  libsqlite3-dev
+  libvtk9-dev
+  libosmesa6-dev
+  python3-vtk9
+  chromium
+  nodejs
 )
 
 missing=()
