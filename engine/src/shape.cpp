@@ -11,7 +11,10 @@ int ShapeTemplate::surfaceCount() const { return static_cast<int>(std::count(sur
 
 namespace {
 
-double defaultSphereRadius(const ShapeSpec& spec) { return spec.sides.minCoeff() / 6.0; }
+// As io's defaultSphereRadius: L/(n + 2), at most half the shortest edge.
+double defaultSphereRadius(const ShapeSpec& spec) {
+  return std::min(spec.sides.maxCoeff() / (spec.spheres_per_edge + 2), spec.sides.minCoeff() / 2);
+}
 
 // An n_x x n_y x n_z lattice of spheres of radius r whose envelope just fits the box `sides`: centres spaced
 // (side - 2r)/(n - 1) along each axis, the count along the longest edge given, the others chosen so the spacing

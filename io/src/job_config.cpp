@@ -935,7 +935,11 @@ bool operator==(const JobConfig& a, const JobConfig& b) {
          a.lists_bodies == b.lists_bodies && packingJson(a.packing) == packingJson(b.packing);
 }
 
-double defaultSphereRadius(const ShapeSpec& shape) { return shape.sides.minCoeff() / 6; }
+double defaultSphereRadius(const ShapeSpec& shape) {
+  // Spacing s = (L - 2r)/(n - 1) along the longest edge L equals n r/(n - 1): neighbours overlap for n > 2
+  // and touch for n = 2, so a face never has gaps another body's spheres can sink into.
+  return std::min(shape.sides.maxCoeff() / (shape.spheres_per_edge + 2), shape.sides.minCoeff() / 2);
+}
 
 std::string_view massModelName(MassModel model) { return model == MassModel::Solid ? "solid" : "union"; }
 

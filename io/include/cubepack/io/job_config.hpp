@@ -122,7 +122,8 @@ struct JobParse {
 /// Shape of a body in the job's JSON form; equal specs give equal JSON, so it also serves as a cache key.
 [[nodiscard]] nlohmann::json toJson(const ShapeSpec& shape);
 
-/// The default element sphere radius of a cube or cuboid: a/6 of its shortest edge (m).
+/// The default element sphere radius of a cube or cuboid with n spheres along its longest edge L:
+/// min(L/(n + 2), shortest edge/2), which is a/6 for the default cube, n = 4 (m).
 [[nodiscard]] double defaultSphereRadius(const ShapeSpec& shape);
 
 /// The engine's form of a vibrated-packing job (time step 0 when "auto").
