@@ -76,7 +76,7 @@ TEST(JobConfig, ShapesAreMappedWithTheirDefaults) {
   const ShapeSpec& cuboid = bodies[2].shape;
   EXPECT_EQ(cuboid.type, ShapeSpec::Type::Cuboid);
   EXPECT_EQ(cuboid.sides, Vec3(0.01, 0.02, 0.03));
-  EXPECT_DOUBLE_EQ(cuboid.sphere_radius, 0.01 / 6);  // a sixth of the shortest edge
+  EXPECT_DOUBLE_EQ(cuboid.sphere_radius, 0.01 / 4);  // longest / (n + 2) = 0.005, capped at shortest / 4
   const ShapeSpec& spheres = bodies[3].shape;
   EXPECT_EQ(spheres.type, ShapeSpec::Type::Spheres);
   ASSERT_EQ(spheres.centres.size(), 2u);

@@ -11,9 +11,9 @@ int ShapeTemplate::surfaceCount() const { return static_cast<int>(std::count(sur
 
 namespace {
 
-// As io's defaultSphereRadius: L/(n + 2), at most half the shortest edge.
+// As io's defaultSphereRadius: L/(n + 2), at most a quarter of the shortest edge.
 double defaultSphereRadius(const ShapeSpec& spec) {
-  return std::min(spec.sides.maxCoeff() / (spec.spheres_per_edge + 2), spec.sides.minCoeff() / 2);
+  return std::min(spec.sides.maxCoeff() / (spec.spheres_per_edge + 2), spec.sides.minCoeff() / 4);
 }
 
 // An n_x x n_y x n_z lattice of spheres of radius r whose envelope just fits the box `sides`: centres spaced

@@ -936,9 +936,10 @@ bool operator==(const JobConfig& a, const JobConfig& b) {
 }
 
 double defaultSphereRadius(const ShapeSpec& shape) {
-  // Spacing s = (L - 2r)/(n - 1) along the longest edge L equals n r/(n - 1): neighbours overlap for n > 2
-  // and touch for n = 2, so a face never has gaps another body's spheres can sink into.
-  return std::min(shape.sides.maxCoeff() / (shape.spheres_per_edge + 2), shape.sides.minCoeff() / 2);
+  // For a cube the spacing s = (a - 2r)/(n - 1) is then n r/(n - 1): neighbours overlap for n > 2 and touch
+  // for n = 2, so a face has no gaps another body's spheres can sink into. A quarter of the shortest edge at
+  // most, so that a long cuboid keeps flat faces (it needs enough spheres along its long edge to close them).
+  return std::min(shape.sides.maxCoeff() / (shape.spheres_per_edge + 2), shape.sides.minCoeff() / 4);
 }
 
 std::string_view massModelName(MassModel model) { return model == MassModel::Solid ? "solid" : "union"; }

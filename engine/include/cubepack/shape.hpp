@@ -20,7 +20,7 @@ struct ShapeSpec {
   double radius = 0;             ///< sphere radius (m), Type::Sphere
   Vec3 sides{0.01, 0.01, 0.01};  ///< edge lengths a, b, c (m), cube and cuboid
   int spheres_per_edge = 4;      ///< n element spheres along the longest edge (-), cube and cuboid
-  double sphere_radius = 0;      ///< element sphere radius r (m); 0 means the default: min(longest side/(n + 2), shortest side/2)
+  double sphere_radius = 0;      ///< element sphere radius r (m); 0 means the default: min(longest side/(n + 2), shortest side/4)
   std::vector<Vec3> centres;     ///< element sphere centres in the shape frame (m), Type::Spheres
   std::vector<double> radii;     ///< element sphere radii (m), Type::Spheres
 };

@@ -123,7 +123,7 @@ struct JobParse {
 [[nodiscard]] nlohmann::json toJson(const ShapeSpec& shape);
 
 /// The default element sphere radius of a cube or cuboid with n spheres along its longest edge L:
-/// min(L/(n + 2), shortest edge/2), which is a/6 for the default cube, n = 4 (m).
+/// min(L/(n + 2), shortest edge/4), which is a/6 for the default cube, n = 4 (m).
 [[nodiscard]] double defaultSphereRadius(const ShapeSpec& shape);
 
 /// The engine's form of a vibrated-packing job (time step 0 when "auto").
