@@ -1,6 +1,7 @@
 #include "cubepack/io/job_config.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <fstream>
 #include <initializer_list>
@@ -556,6 +557,17 @@ void checkPacking(Checker& c, const JobConfig& job) {
   if (p.amplitude_given) c.require(v.amplitude > 0, "vibration.amplitude", "must be > 0");
   if (p.frequency_given) c.require(v.frequency > 0, "vibration.frequency", "must be > 0");
   if (p.gamma_given) c.require(v.gamma > 0, "vibration.gamma", "must be > 0");
+  const int given = int(p.amplitude_given) + int(p.frequency_given) + int(p.gamma_given);
+  if (given == 2 && v.amplitude >= 0 && v.frequency >= 0 && v.gamma >= 0 && job.gravity.norm() > 0) {
+    // The third of A, f, gamma follows from the two given; a stroke of many particle sizes throws the bed
+    // out of any container, and is always a slip of units (mm for m, or a frequency far too low).
+    VibrationSettings resolved = v;
+    resolveVibration(resolved, job.gravity.norm(), p.amplitude_given, p.frequency_given, p.gamma_given);
+    const std::string blame = p.amplitude_given ? "vibration.amplitude" : "vibration.frequency";
+    char what[160];
+    std::snprintf(what, sizeof what, "amplitude %.3g m is more than 10 particle sizes (%.3g m)", resolved.amplitude, a);
+    c.require(resolved.amplitude <= 10 * a, blame, what);
+  }
   if (p.vibration_duration) c.require(*p.vibration_duration > 0, "vibration.duration", "must be > 0");
   else c.require(v.cycles > 0, "vibration.cycles", "must be > 0");
   c.require(job.gravity.norm() > 0, "gravity", "a pour needs gravity");

@@ -1,5 +1,6 @@
 #include "cubepack/analysis/orientation_order.hpp"
 
+#include <limits>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -74,7 +75,7 @@ Vec3 ascend(const CubaticForm& form, Vec3 n) {
 }  // namespace
 
 double cubaticOrder(const std::vector<Quat>& orientations, Vec3* director) {
-  if (orientations.empty()) return 0;
+  if (orientations.empty()) return std::numeric_limits<double>::quiet_NaN();
   CubaticForm form;
   form.cubes = static_cast<double>(orientations.size());
   std::vector<Vec3> starts;
@@ -118,7 +119,7 @@ double cubaticOrder(const std::vector<Quat>& orientations, Vec3* director) {
 }
 
 double nematicOrder(const std::vector<Quat>& orientations, Vec3* director) {
-  if (orientations.empty()) return 0;
+  if (orientations.empty()) return std::numeric_limits<double>::quiet_NaN();
   Mat3 Q = Mat3::Zero();
   for (const Quat& q : orientations) {
     const Mat3 R = q.normalized().toRotationMatrix();

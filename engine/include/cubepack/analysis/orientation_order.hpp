@@ -2,19 +2,23 @@
 // Orientational order of cubes (docs/physics.md §6): tilt of the axis nearest z, the cubatic order parameter P4 and
 // the nematic order parameter S2 of the axes nearest z.
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "cubepack/snapshot.hpp"
 
 namespace cubepack::analysis {
 
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
 struct OrientationOrder {
   std::vector<int> bodies;        ///< the cubes measured (body indices) (-)
   std::vector<double> tilt;       ///< per cube: angle between z and its axis nearest z, in [0, 54.74 deg] (rad)
-  double mean_tilt = 0;           ///< (rad)
-  double p4 = 0;                  ///< cubatic order parameter, max over unit n (-)
+  // NaN when no cube was measured (an empty region has no order, not zero order).
+  double mean_tilt = kNaN;        ///< (rad)
+  double p4 = kNaN;               ///< cubatic order parameter, max over unit n (-)
   Vec3 cubatic_director = Vec3::UnitZ();  ///< the maximising n (-)
-  double s2 = 0;                  ///< largest eigenvalue of Q over the axes nearest z (-)
+  double s2 = kNaN;               ///< largest eigenvalue of Q over the axes nearest z (-)
   Vec3 nematic_director = Vec3::UnitZ();  ///< its eigenvector (-)
 };
 
