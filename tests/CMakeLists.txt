@@ -14,6 +14,9 @@ foreach(source ${CUBEPACK_TEST_SOURCES})
   if(TARGET cubepack_app)
     target_link_libraries(${name} PRIVATE cubepack_app)
   endif()
+  if(TARGET cubepack_server)
+    target_link_libraries(${name} PRIVATE cubepack_server PkgConfig::HTTPLIB)
+  endif()
   target_compile_definitions(${name} PRIVATE
     CUBEPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CUBEPACK_BINARY="$<TARGET_FILE_DIR:cubepack>/cubepack")

@@ -5,6 +5,7 @@
 
 #include "cubepack/app/commands.hpp"
 #include "cubepack/io/job_config.hpp"
+#include "cubepack/server/serve_command.hpp"
 
 int main(int argc, char** argv) {
   using namespace cubepack;
@@ -37,6 +38,9 @@ int main(int argc, char** argv) {
                                                   "or its errors as 'field: message' on stderr (exit 2)");
   validate->add_option("job", validate_job, "The job file (JSON)")->required();
 
+  server::ServeOptions serve_options;
+  auto* serve = server::addServeSubcommand(app, serve_options);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -61,5 +65,6 @@ int main(int argc, char** argv) {
   }
   if (*validate) return validateCommand(validate_job, std::cout, std::cerr);
   if (*analyze) return analyzeCommand(analyze_file, std::cout, std::cerr);
+  if (*serve) return server::serveCommand(serve_options);
   return kExitBadInput;
 }

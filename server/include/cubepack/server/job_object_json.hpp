@@ -1,0 +1,20 @@
+#pragma once
+// A job as the API shows it (the "job object" of docs/architecture.md's server API): its record, live
+// progress when running, summary.json when done, the result files that exist, and links.
+#include <filesystem>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "cubepack/server/job_record.hpp"
+
+namespace cubepack::server {
+
+/// `folder` is the job's DATA/jobs/<id>/; `live` overrides the stored progress of a running job.
+[[nodiscard]] nlohmann::json jobObjectJson(const JobRecord& job, const std::filesystem::path& folder,
+                                           const std::optional<JobProgress>& live = std::nullopt);
+
+/// The result files of a job folder that exist: [{"name", "size", "url"}, ...].
+[[nodiscard]] nlohmann::json jobFilesJson(const std::string& id, const std::filesystem::path& folder);
+
+}  // namespace cubepack::server

@@ -1,0 +1,87 @@
+#pragma once
+// The queue of submitted jobs and the workers that run them, in submission order, through the same job runner
+// as `cubepack run`, each into DATA/jobs/<id>/. A running job is stopped between two progress records (for a
+// cancel, or when the server stops, in which case it checkpoints and stays queued for the next start).
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cubepack/server/job_record.hpp"
+#include "cubepack/server/job_store.hpp"
+#include "cubepack/server/progress_hub.hpp"
+#include "cubepack/server/server_log.hpp"
+
+namespace cubepack::server {
+
+struct JobQueueSettings {
+  std::filesystem::path jobs_dir;   ///< DATA/jobs
+  int workers = 1;                  ///< jobs run at once (-)
+  int cores = 1;                    ///< cores the jobs share: workers x a job's threads never exceeds it (-)
+  std::size_t max_queued = 100;     ///< jobs waiting, beyond which a submission is refused (-)
+};
+
+/// What the queue recovered from the store on start.
+struct Recovery {
+  std::vector<std::string> queued;   ///< still waiting
+  std::vector<std::string> resumed;  ///< were running: go on from their checkpoint
+  std::vector<std::string> restarted;  ///< were running before their first checkpoint: start again
+};
+
+class JobQueue {
+ public:
+  JobQueue(JobStore& store, ProgressHub& hub, ServerLog& log, JobQueueSettings settings);
+  ~JobQueue();
+  JobQueue(const JobQueue&) = delete;
+  JobQueue& operator=(const JobQueue&) = delete;
+
+  /// Put back the jobs the store holds as queued or running (in submission order), then start the workers.
+  Recovery start();
+
+  enum class SubmitResult { Accepted, QueueFull };
+  /// Store the job as queued and queue it, unless the queue is full.
+  SubmitResult submit(const JobRecord& job);
+
+  enum class CancelResult { Cancelled, Stopping, Finished, Unknown };
+  /// A queued job is cancelled at once; a running one is asked to stop at its next record.
+  CancelResult cancel(const std::string& id);
+
+  /// The latest progress of a running job (fresher than the store's copy).
+  [[nodiscard]] std::optional<JobProgress> liveProgress(const std::string& id);
+
+  [[nodiscard]] std::size_t queued();
+  [[nodiscard]] std::size_t running();
+  [[nodiscard]] int workers() const { return settings_.workers; }
+  /// Threads a job asking for `threads` (0: all cores) gets.
+  [[nodiscard]] int threadsFor(int threads) const;
+
+  /// Stop taking jobs; running jobs checkpoint and return to the queue; waits for the workers.
+  void shutdown();
+
+ private:
+  struct Running {
+    std::atomic<bool> cancel{false};
+    JobProgress progress;
+  };
+  void work();
+  void runOne(const std::string& id);
+
+  JobStore& store_;
+  ProgressHub& hub_;
+  ServerLog& log_;
+  JobQueueSettings settings_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::string> queue_;
+  std::map<std::string, std::shared_ptr<Running>> running_;
+  std::atomic<bool> stopping_{false};
+  std::vector<std::thread> threads_;
+};
+
+}  // namespace cubepack::server

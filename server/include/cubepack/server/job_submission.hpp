@@ -1,0 +1,30 @@
+#pragma once
+// A submitted job body checked as `cubepack validate` checks a file (the same fields and messages), then
+// against the limits that keep one job from taking the machine.
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "cubepack/io/job_config.hpp"
+
+namespace cubepack::server {
+
+struct SubmissionLimits {
+  int max_particles = 20000;           ///< particles of one job (-)
+  double max_simulated_time = 600;     ///< longest protocol: pour.max_time + vibration + relax.max_time (s)
+  std::size_t max_body_bytes = 1 << 20;  ///< request body (bytes)
+};
+
+struct Submission {
+  JobConfig config;                    ///< meaningful when `errors` is empty
+  nlohmann::json document;             ///< the filled-in job
+  std::vector<ConfigError> errors;     ///< in the order `cubepack validate` prints them
+  bool ok() const { return errors.empty(); }
+};
+
+[[nodiscard]] Submission checkSubmission(std::string_view body, const SubmissionLimits& limits);
+
+}  // namespace cubepack::server

@@ -1,0 +1,35 @@
+#pragma once
+// `cubepack serve`: the job server (docs/architecture.md, "The server's API"). Listens on 127.0.0.1 unless
+// told otherwise, and anywhere else only with a bearer token. SIGTERM or SIGINT stops it gracefully: the
+// running jobs checkpoint and go on at the next start on the same data folder.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "cubepack/server/job_submission.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace cubepack::server {
+
+struct ServeOptions {
+  std::string host = "127.0.0.1";          ///< address to listen on
+  int port = 8080;                         ///< TCP port; 0: a free one (logged in the "listening" line)
+  std::filesystem::path data = "cubepack-data";  ///< jobs.db and jobs/<id>/
+  int workers = 1;                         ///< jobs run at once (-)
+  int cores = 0;                           ///< cores the jobs share (-); 0: all of the machine's
+  std::size_t max_queued = 100;            ///< waiting jobs beyond which submissions get 503 (-)
+  std::optional<std::string> token;        ///< bearer token; default $CUBEPACK_TOKEN
+  std::filesystem::path web;               ///< the page's folder; default the source tree's web/
+  SubmissionLimits limits;
+};
+
+/// Register `serve` and its options on the executable's command line.
+CLI::App* addServeSubcommand(CLI::App& app, ServeOptions& options);
+
+/// Run the server until SIGTERM/SIGINT; returns the exit code (2 for bad options, 1 if it cannot start).
+int serveCommand(ServeOptions options);
+
+}  // namespace cubepack::server

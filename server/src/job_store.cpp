@@ -1,0 +1,215 @@
+#include "cubepack/server/job_store.hpp"
+
+#include <sqlite3.h>
+
+#include <stdexcept>
+
+#include "cubepack/server/utc_time.hpp"
+
+namespace cubepack::server {
+
+namespace {
+
+// seq keeps the submission order (ids are random); a job's progress columns are its latest record.
+constexpr const char* kSchema = R"(
+CREATE TABLE IF NOT EXISTS jobs (
+  seq INTEGER PRIMARY KEY AUTOINCREMENT,
+  id TEXT UNIQUE NOT NULL,
+  name TEXT NOT NULL,
+  job TEXT NOT NULL,
+  status TEXT NOT NULL,
+  created_at TEXT NOT NULL,
+  started_at TEXT,
+  finished_at TEXT,
+  error TEXT,
+  phase TEXT,
+  progress REAL NOT NULL DEFAULT 0,
+  time REAL NOT NULL DEFAULT 0,
+  density REAL,
+  loose_density REAL,
+  mean_cn REAL,
+  records INTEGER NOT NULL DEFAULT 0
+);)";
+
+constexpr const char* kColumns =
+    "id, name, job, status, created_at, started_at, finished_at, error, phase, progress, time, density, "
+    "loose_density, mean_cn, records";
+
+/// A prepared statement that finalizes itself.
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::string& sql) : db_(db) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt_, nullptr) != SQLITE_OK)
+      throw std::runtime_error(std::string("jobs.db: ") + sqlite3_errmsg(db));
+  }
+  ~Statement() { sqlite3_finalize(stmt_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  void bind(int i, const std::string& text) { sqlite3_bind_text(stmt_, i, text.c_str(), -1, SQLITE_TRANSIENT); }
+  void bind(int i, const std::optional<std::string>& text) {
+    if (text) bind(i, *text);
+    else sqlite3_bind_null(stmt_, i);
+  }
+  void bind(int i, double value) { sqlite3_bind_double(stmt_, i, value); }
+  void bind(int i, long value) { sqlite3_bind_int64(stmt_, i, value); }
+  void bind(int i, const std::optional<double>& value) {
+    if (value) bind(i, *value);
+    else sqlite3_bind_null(stmt_, i);
+  }
+  /// Next row: true while there is one.
+  bool step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    throw std::runtime_error(std::string("jobs.db: ") + sqlite3_errmsg(db_));
+  }
+  std::string text(int i) const {
+    const auto* p = sqlite3_column_text(stmt_, i);
+    return p ? reinterpret_cast<const char*>(p) : "";
+  }
+  std::optional<std::string> optionalText(int i) const {
+    if (sqlite3_column_type(stmt_, i) == SQLITE_NULL) return std::nullopt;
+    return text(i);
+  }
+  std::optional<double> optionalNumber(int i) const {
+    if (sqlite3_column_type(stmt_, i) == SQLITE_NULL) return std::nullopt;
+    return sqlite3_column_double(stmt_, i);
+  }
+  double number(int i) const { return sqlite3_column_double(stmt_, i); }
+  long integer(int i) const { return static_cast<long>(sqlite3_column_int64(stmt_, i)); }
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+JobRecord readRow(const Statement& s) {
+  JobRecord r;
+  r.id = s.text(0);
+  r.name = s.text(1);
+  r.job_json = s.text(2);
+  r.status = parseStatus(s.text(3)).value_or(JobStatus::Failed);
+  r.created_at = s.text(4);
+  r.started_at = s.optionalText(5);
+  r.finished_at = s.optionalText(6);
+  r.error = s.optionalText(7);
+  r.progress.phase = s.optionalText(8);
+  r.progress.fraction = s.number(9);
+  r.progress.time = s.number(10);
+  r.progress.density = s.optionalNumber(11);
+  r.progress.loose_density = s.optionalNumber(12);
+  r.progress.mean_cn = s.optionalNumber(13);
+  r.progress.records = s.integer(14);
+  return r;
+}
+
+}  // namespace
+
+JobStore::JobStore(const std::filesystem::path& path) {
+  if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
+                      nullptr) != SQLITE_OK) {
+    const std::string reason = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw std::runtime_error("cannot open " + path.string() + ": " + reason);
+  }
+  sqlite3_busy_timeout(db_, 5000);
+  // WAL with synchronous=NORMAL: a committed change survives the process being killed (only a power loss
+  // may take the last transactions), and readers never wait for the writer.
+  execute("PRAGMA journal_mode=WAL;");
+  execute("PRAGMA synchronous=NORMAL;");
+  execute(kSchema);
+}
+
+JobStore::~JobStore() { sqlite3_close(db_); }
+
+void JobStore::execute(const char* sql) {
+  char* message = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+    const std::string reason = message ? message : "unknown error";
+    sqlite3_free(message);
+    throw std::runtime_error("jobs.db: " + reason);
+  }
+}
+
+void JobStore::insert(const JobRecord& job) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, std::string("INSERT INTO jobs (") + kColumns + ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  s.bind(1, job.id);
+  s.bind(2, job.name);
+  s.bind(3, job.job_json);
+  s.bind(4, std::string(statusName(job.status)));
+  s.bind(5, job.created_at);
+  s.bind(6, job.started_at);
+  s.bind(7, job.finished_at);
+  s.bind(8, job.error);
+  s.bind(9, job.progress.phase);
+  s.bind(10, job.progress.fraction);
+  s.bind(11, job.progress.time);
+  s.bind(12, job.progress.density);
+  s.bind(13, job.progress.loose_density);
+  s.bind(14, job.progress.mean_cn);
+  s.bind(15, job.progress.records);
+  s.step();
+}
+
+std::optional<JobRecord> JobStore::find(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return readRow(s);
+}
+
+std::vector<JobRecord> JobStore::all() {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, std::string("SELECT ") + kColumns + " FROM jobs ORDER BY seq DESC");
+  std::vector<JobRecord> out;
+  while (s.step()) out.push_back(readRow(s));
+  return out;
+}
+
+std::vector<JobRecord> JobStore::withStatus(JobStatus status) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, std::string("SELECT ") + kColumns + " FROM jobs WHERE status = ? ORDER BY seq");
+  s.bind(1, std::string(statusName(status)));
+  std::vector<JobRecord> out;
+  while (s.step()) out.push_back(readRow(s));
+  return out;
+}
+
+void JobStore::setStatus(const std::string& id, JobStatus status, const std::optional<std::string>& error) {
+  std::lock_guard lock(mutex_);
+  const std::string now = utcNow();
+  Statement s(db_,
+              "UPDATE jobs SET status = ?, error = ?, "
+              "started_at = CASE WHEN ? AND started_at IS NULL THEN ? ELSE started_at END, "
+              "finished_at = CASE WHEN ? THEN ? ELSE finished_at END WHERE id = ?");
+  s.bind(1, std::string(statusName(status)));
+  s.bind(2, error);
+  s.bind(3, long{status == JobStatus::Running});
+  s.bind(4, now);
+  s.bind(5, long{isFinished(status)});
+  s.bind(6, now);
+  s.bind(7, id);
+  s.step();
+}
+
+void JobStore::setProgress(const std::string& id, const JobProgress& p) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_,
+              "UPDATE jobs SET phase = ?, progress = ?, time = ?, density = ?, loose_density = ?, mean_cn = ?, "
+              "records = ? WHERE id = ?");
+  s.bind(1, p.phase);
+  s.bind(2, p.fraction);
+  s.bind(3, p.time);
+  s.bind(4, p.density);
+  s.bind(5, p.loose_density);
+  s.bind(6, p.mean_cn);
+  s.bind(7, p.records);
+  s.bind(8, id);
+  s.step();
+}
+
+}  // namespace cubepack::server
