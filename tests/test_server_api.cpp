@@ -141,6 +141,9 @@ TEST_F(ServerApi, SmallJobStreamsItsSeriesAndServesItsFiles) {
   ASSERT_TRUE(part);
   EXPECT_EQ(part->status, 206);
   EXPECT_EQ(part->body, result->body.substr(4, 8));
+  auto outside = c.Get("/api/jobs/" + id + "/files/result.h5", {{"Range", "bytes=99999999-"}});
+  ASSERT_TRUE(outside);
+  EXPECT_EQ(outside->status, 416);
 
   auto job_json = c.Get("/api/jobs/" + id + "/files/job.json");
   ASSERT_TRUE(job_json);
@@ -334,10 +337,10 @@ TEST_F(ServerApi, OpenApiDocumentDescribesEveryRoute) {
     };
     put("id", id);
     put("name", "job.json");
-    httplib::Result r = method == "get"      ? c.Get(concrete + (concrete.ends_with("/progress") ? "?after=1000000" : ""))
-                        : method == "post"   ? c.Post(concrete, smallJob().dump(), "application/json")
-                        : method == "delete" ? c.Delete(concrete)
-                                             : httplib::Result{};
+    ASSERT_TRUE(method == "get" || method == "post" || method == "delete") << method;
+    httplib::Result r = method == "get"    ? c.Get(concrete + (concrete.ends_with("/progress") ? "?after=1000000" : ""))
+                        : method == "post" ? c.Post(concrete, smallJob().dump(), "application/json")
+                                           : c.Delete(concrete);
     ASSERT_TRUE(r) << method << " " << concrete;
     const auto& responses = doc["paths"][path][method]["responses"];
     EXPECT_TRUE(responses.contains(std::to_string(r->status))) << method << " " << concrete << " -> " << r->status;

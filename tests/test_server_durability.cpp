@@ -35,7 +35,7 @@ std::size_t bitDifferences(const std::vector<T>& a, const std::vector<T>& b) {
   if (a.size() != b.size()) return std::max(a.size(), b.size());
   std::size_t different = 0;
   for (std::size_t i = 0; i < a.size(); ++i)
-    if (std::memcmp(a[i].coeffs().data(), b[i].coeffs().data(), sizeof(double) * a[i].coeffs().size()) != 0) ++different;
+    if (std::memcmp(&a[i], &b[i], sizeof(T)) != 0) ++different;  // Eigen fixed-size: the doubles only
   return different;
 }
 

@@ -140,7 +140,10 @@ void HttpApi::install(httplib::Server& server) {
 
   // Every error gets a JSON body; a known path asked with another method is a 405 that lists the right ones.
   server.set_error_handler(httplib::Server::HandlerWithResponse([this](const Request& req, Response& res) {
-    if (res.status == 404 && req.path.rfind("/api", 0) == 0) {
+    // httplib answers an unrouted request 404 (GET) or 400 (other methods); tell those apart from a bad request.
+    const bool unrouted = res.body.empty() && (res.status == 404 || (res.status == 400 && !req.path.empty() &&
+                                                                     req.path[0] == '/' && !req.version.empty()));
+    if (unrouted) {
       const auto methods = methodsFor(req.path);
       const bool served = std::find(methods.begin(), methods.end(), req.method) != methods.end() ||
                           (req.method == "HEAD" && std::find(methods.begin(), methods.end(), "GET") != methods.end());
@@ -149,6 +152,10 @@ void HttpApi::install(httplib::Server& server) {
         for (const auto& m : methods) allow += (allow.empty() ? "" : ", ") + m;
         res.set_header("Allow", allow);
         sendError(res, 405, req.method + " is not served on " + req.path + " (allowed: " + allow + ")");
+        return httplib::Server::HandlerResponse::Handled;
+      }
+      if (methods.empty()) {
+        sendError(res, 404, "no such resource: " + req.method + " " + req.path.substr(0, 200));
         return httplib::Server::HandlerResponse::Handled;
       }
     }
@@ -316,7 +323,7 @@ void HttpApi::install(httplib::Server& server) {
     if (req.get_param_value("inline") != "1")
       res.set_header("Content-Disposition", "attachment; filename=\"" + name + "\"");
     res.set_header("Accept-Ranges", "bytes");
-    res.status = 200;
+    // The status stays unset: httplib makes it 206 for a Range request and cuts the body to the range.
     if (size <= kInMemoryFileLimit) {
       std::string body;
       if (!readWholeFile(path, body)) return sendError(res, 404, "the job has no " + name + " (yet)", "name");
