@@ -6,6 +6,7 @@
 #include <sys/socket.h>
 
 #include <functional>
+#include <future>
 
 #include "server_support.hpp"
 
@@ -93,12 +94,16 @@ TEST(ServerHostile, AThousandBadRequestsEachGetA4xxWithAMessage) {
   ServerProcess server(data, {"--max-particles", "5000"});
   ASSERT_TRUE(server.listening());
   auto c = server.client();
-  const std::string job_id = submit(c, longJob());  // a real job, so that file names are tried on it
+  // A real job, so that ids and file names are tried on one; cancelled, so that it leaves the cores to the test.
+  const std::string job_id = submit(c, longJob());
   ASSERT_FALSE(job_id.empty());
+  ASSERT_TRUE(c.Delete("/api/jobs/" + job_id));
+  ASSERT_EQ(waitForStatus(c, job_id, {"cancelled"})["status"], "cancelled");
 
   struct Hostile {
     std::string what;
     std::function<Reply()> send;
+    bool own_connection = false;  ///< sent alongside the others (a server waiting out its read timeout is slow)
   };
   std::vector<Hostile> requests;
   auto viaClient = [&](std::string what, std::function<httplib::Result(httplib::Client&)> call) {
@@ -215,11 +220,13 @@ TEST(ServerHostile, AThousandBadRequestsEachGetA4xxWithAMessage) {
   // vanishing clients, a 50 MB body.
   const int port = server.port();
   auto raw = [&](std::string what, std::string bytes) {
-    requests.push_back({std::move(what), [port, bytes] {
+    requests.push_back({std::move(what),
+                        [port, bytes] {
                           RawConnection conn(port);
                           if (!conn.ok() || !conn.send(bytes)) return Reply{};
                           return parseRawReply(conn.receive());
-                        }});
+                        },
+                        true});
   };
   for (const std::string& method : std::vector<std::string>{"BREW", "TRACE", "CONNECT", "G E T", "get", "PROPFIND"})
     raw("method " + method, method + " /api/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
@@ -242,7 +249,8 @@ TEST(ServerHostile, AThousandBadRequestsEachGetA4xxWithAMessage) {
                           std::this_thread::sleep_for(std::chrono::milliseconds(5));
                         }
                         return parseRawReply(conn.receive());
-                      }});
+                      },
+                      true});
   // Clients that hang up mid-request get no answer; they only must not harm the server.
   for (int i = 0; i < 20; ++i) {
     RawConnection conn(port);
@@ -259,9 +267,13 @@ TEST(ServerHostile, AThousandBadRequestsEachGetA4xxWithAMessage) {
   }
 
   ASSERT_GE(requests.size(), 1000u);
+  std::vector<std::future<Reply>> concurrent(requests.size());
+  for (std::size_t i = 0; i < requests.size(); ++i)
+    if (requests[i].own_connection) concurrent[i] = std::async(std::launch::async, requests[i].send);
   int accepted = 0;
-  for (const auto& r : requests) {
-    const Reply reply = r.send();
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    const auto& r = requests[i];
+    const Reply reply = r.own_connection ? concurrent[i].get() : r.send();
     EXPECT_GE(reply.status, 400) << r.what << ": " << reply.body.substr(0, 200);
     EXPECT_LT(reply.status, 500) << r.what << ": " << reply.body.substr(0, 200);
     const json body = json::parse(reply.body, nullptr, false);
