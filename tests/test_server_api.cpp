@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <set>
+#include <thread>
 
 #include "cli_support.hpp"
 #include "cubepack/server/api_routes.hpp"
@@ -211,6 +212,37 @@ TEST_F(ServerApi, LiveSseStreamResumesAfterLastEventId) {
   EXPECT_EQ(json::parse(events.back().data)["status"], "done");
   const auto rows = cli_support::lines(cli_support::readText(data_ / "jobs" / id / "series.csv"));
   EXPECT_EQ(std::stol(last_id) + 1 + static_cast<long>(events.size()) - 1, static_cast<long>(rows.size()) - 1);
+}
+
+TEST_F(ServerApi, ManyWatchersEachGetEveryRecord) {
+  ServerProcess server(data_);
+  ASSERT_TRUE(server.listening());
+  auto c = server.client();
+  const std::string id = submit(c, smallJob());
+  ASSERT_FALSE(id.empty());
+  constexpr int kWatchers = 24;
+  std::vector<std::string> bodies(kWatchers);
+  std::vector<std::thread> watchers;
+  for (int i = 0; i < kWatchers; ++i)
+    watchers.emplace_back([&, i] {
+      auto own = server.client();
+      if (i % 3 == 2) {  // one in three hangs up after the first records
+        own.Get("/api/jobs/" + id + "/progress", [](const char*, std::size_t) { return false; });
+        return;
+      }
+      auto r = own.Get("/api/jobs/" + id + "/progress");
+      if (r) bodies[i] = r->body;
+    });
+  for (auto& w : watchers) w.join();
+  ASSERT_EQ(waitForStatus(c, id, {"done", "failed", "cancelled"})["status"], "done");
+  const std::string series = cli_support::readText(data_ / "jobs" / id / "series.csv");
+  const auto rows = cli_support::lines(series).size() - 1;
+  for (int i = 0; i < kWatchers; ++i) {
+    if (i % 3 == 2) continue;
+    EXPECT_EQ(ndjsonLines(bodies[i]).size(), rows) << "watcher " << i;
+    EXPECT_EQ(bodies[i], bodies[0]) << "watcher " << i;
+  }
+  EXPECT_EQ(parseBody(c.Get("/api/health"))["status"], "ok");
 }
 
 TEST_F(ServerApi, CancelsQueuedAndRunningJobsAndMovesOn) {

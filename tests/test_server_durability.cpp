@@ -79,7 +79,7 @@ TEST_F(ServerDurability, KilledServerLosesNoJobAndTheResumedJobEndsAsAnUninterru
   const json recovered = recoveredLine(again);
   ASSERT_TRUE(recovered.is_object());
   EXPECT_EQ(recovered["resumed"], json::array({running}));
-  EXPECT_EQ(recovered["queued"], 1);
+  EXPECT_EQ(recovered["queued"], json::array({queued}));
   auto c = again.client();
   EXPECT_EQ(waitForStatus(c, running, {"done", "failed", "cancelled"})["status"], "done");
   EXPECT_EQ(waitForStatus(c, queued, {"done", "failed", "cancelled"})["status"], "done");
@@ -128,7 +128,7 @@ TEST_F(ServerDurability, SigtermCheckpointsTheRunningJobWhichGoesOnAtTheNextStar
   ASSERT_TRUE(again.listening());
   const json recovered = recoveredLine(again);
   ASSERT_TRUE(recovered.is_object());
-  EXPECT_EQ(recovered["queued"], 2);  // the checkpointed job and the one behind it
+  EXPECT_EQ(recovered["queued"], json::array({running, queued}));  // the checkpointed job first
   auto c = again.client();
   const json resumed = waitForStatus(c, running, {"running"});
   EXPECT_EQ(resumed["status"], "running");

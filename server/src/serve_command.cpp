@@ -95,7 +95,7 @@ int serveCommand(ServeOptions options) {
     JobQueue queue(store, hub, log,
                    JobQueueSettings{jobs_dir, options.workers, cores, options.max_queued});
     const Recovery recovery = queue.start();
-    log.write("recovered", {{"queued", recovery.queued.size()},
+    log.write("recovered", {{"queued", recovery.queued},
                             {"resumed", recovery.resumed},
                             {"restarted", recovery.restarted},
                             {"data", options.data.string()}});
