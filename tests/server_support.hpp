@@ -33,7 +33,7 @@ inline json tinyJob() {
     "relax": { "settle_energy": 1e-6, "min_time": 0.02, "max_time": 2 } })");
 }
 
-/// A smaller job still (40 cubes, 2 cycles), for tests that only need some job to finish.
+/// A smaller job still (40 cubes, 2 cycles, ~80 records), for tests that only need some job to finish.
 inline json smallJob() {
   json job = tinyJob();
   job["name"] = "small";
@@ -41,6 +41,7 @@ inline json smallJob() {
   job["container"]["width"] = 0.035;
   job["container"]["depth"] = 0.035;
   job["vibration"]["cycles"] = 2;
+  job["output"] = {{"probe_samples", 2000}, {"progress_every", 400}};  // ~80 records, cheap to measure
   return job;
 }
 
