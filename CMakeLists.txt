@@ -28,6 +28,7 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(io)
+add_subdirectory(render)
 add_subdirectory(server)
 if(CUBEPACK_BUILD_TESTS)
   enable_testing()

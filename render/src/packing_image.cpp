@@ -1,0 +1,165 @@
+#include "cubepack/render/packing_image.hpp"
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellData.h>
+#include <vtkDataSetSurfaceFilter.h>
+#include <vtkLight.h>
+#include <vtkLightKit.h>
+#include <vtkNew.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "container_walls.hpp"
+#include "coordination_legend.hpp"
+#include "cubepack/render/render_service.hpp"
+#include "orientation_key.hpp"
+#include "packing_grid.hpp"
+
+namespace cubepack::render {
+
+const char* imageColoringName(ImageColoring coloring) {
+  return coloring == ImageColoring::Coordination ? "cn" : "orientation";
+}
+
+std::optional<ImageColoring> imageColoringFromName(std::string_view name) {
+  if (name == "orientation") return ImageColoring::Orientation;
+  if (name == "cn") return ImageColoring::Coordination;
+  return std::nullopt;
+}
+
+namespace {
+
+std::string titleOf(const PackingFrame& frame) {
+  char text[256];
+  if (std::isfinite(frame.density))
+    std::snprintf(text, sizeof text, "t = %.3f s   density %.3f", frame.time, frame.density);
+  else
+    std::snprintf(text, sizeof text, "t = %.3f s", frame.time);
+  std::string title = frame.name.empty() ? std::string(text) : frame.name + "   " + text;
+  if (!frame.phase.empty()) title += "   (" + frame.phase + ")";
+  return title;
+}
+
+/// The centre of the bed in the cut: the mid-plane y of the container, moved with it.
+double cutPlaneY(const Snapshot& snapshot) { return snapshot.container_offset.y(); }
+
+}  // namespace
+
+std::vector<std::uint8_t> packingPng(const Snapshot& snapshot, const PackingFrame& frame,
+                                     const PackingImageSettings& settings) {
+  // The data sets are built on the caller's thread; only drawing goes to the render thread.
+  vtkSmartPointer<vtkUnstructuredGrid> grid = packingGrid(snapshot, frame);
+  vtkSmartPointer<vtkUnstructuredGrid> shown = grid;
+  if (settings.cut) {
+    // Keep the far half (centres at or beyond the mid-plane y): the camera looks from -y, so the cut face shows
+    // the interior.
+    std::vector<bool> keep(snapshot.bodyCount());
+    for (int b = 0; b < snapshot.bodyCount(); ++b) keep[b] = drawnCentre(snapshot, b).y() >= cutPlaneY(snapshot);
+    shown = packingGrid(snapshot, frame, &keep);
+  }
+
+  double bounds[6] = {0, 0, 0, 0, 0, 0};
+  if (grid->GetNumberOfCells() > 0) grid->GetBounds(bounds);
+  const ContainerSpec& c = snapshot.container;
+  const double floor = c.floor_z + snapshot.container_offset.z();
+  const double top = std::max(bounds[5], floor);
+  const double half_x = c.type == ContainerSpec::Type::Cylinder ? c.diameter / 2 : c.width / 2;
+  const double half_y = c.type == ContainerSpec::Type::Cylinder ? c.diameter / 2 : c.depth / 2;
+  const double bed = top - floor;
+  const double wall_height = std::max(1.1 * bed, 0.25 * std::max(half_x, half_y));
+
+  int max_cn = 8;
+  if (vtkDataArray* cn = grid->GetCellData()->GetArray(arrays::kCoordination))
+    if (grid->GetNumberOfCells() > 0) max_cn = std::max(max_cn, static_cast<int>(cn->GetRange()[1]));
+
+  const int width = settings.width;
+  const int height = settings.height;
+  const std::string title = titleOf(frame);
+
+  return RenderService::shared().renderPng(width, height, [&](vtkRenderWindow& window) {
+    vtkNew<vtkRenderer> renderer;
+    renderer->SetBackground(1.0, 1.0, 1.0);
+    renderer->SetBackground2(0.82, 0.85, 0.9);
+    renderer->GradientBackgroundOn();
+    window.AddRenderer(renderer);
+
+    vtkNew<vtkDataSetSurfaceFilter> surface;
+    surface->SetInputData(shown);
+    vtkNew<vtkPolyDataMapper> mapper;
+    mapper->SetInputConnection(surface->GetOutputPort());
+    mapper->SetScalarModeToUseCellFieldData();
+    vtkSmartPointer<vtkLookupTable> cn_colors = coordinationColors(max_cn);
+    if (settings.color_by == ImageColoring::Orientation) {
+      mapper->SelectColorArray(arrays::kOrientationColor);
+      mapper->SetColorModeToDirectScalars();
+    } else {
+      mapper->SelectColorArray(arrays::kCoordination);
+      mapper->SetLookupTable(cn_colors);
+      mapper->SetColorModeToMapScalars();
+      mapper->UseLookupTableScalarRangeOn();
+    }
+    mapper->ScalarVisibilityOn();
+    vtkNew<vtkActor> bodies;
+    bodies->SetMapper(mapper);
+    vtkProperty* p = bodies->GetProperty();
+    p->SetInterpolationToFlat();
+    p->SetAmbient(0.25);
+    p->SetDiffuse(0.75);
+    p->SetSpecular(0.15);
+    p->SetSpecularPower(20);
+    // Dark edges keep neighbouring faces of one colour apart.
+    p->EdgeVisibilityOn();
+    p->SetEdgeColor(0.12, 0.12, 0.12);
+    p->SetLineWidth(std::max(1.0, width / 1280.0));
+    renderer->AddActor(bodies);
+
+    addContainer(*renderer, c, snapshot.container_offset, wall_height, !settings.hide_walls);
+
+    // Three-quarter view: from the front left, about 30 degrees above the horizon.
+    const double cx = snapshot.container_offset.x(), cy = snapshot.container_offset.y();
+    const double cz = floor + 0.45 * std::max(bed, 0.2 * half_x);
+    vtkCamera* camera = renderer->GetActiveCamera();
+    camera->SetFocalPoint(cx, cy, cz);
+    camera->SetPosition(cx - 0.55, cy - 1.0, cz + 0.72);
+    camera->SetViewUp(0, 0, 1);
+    camera->SetViewAngle(30);
+    renderer->ResetCamera();
+    camera->Zoom(1.35);
+    renderer->ResetCameraClippingRange();
+
+    vtkNew<vtkLightKit> lights;
+    lights->SetKeyLightIntensity(0.85);
+    lights->AddLightsToRenderer(renderer);
+
+    const int font = std::max(10, height / 40);
+    vtkNew<vtkTextActor> heading;
+    heading->SetInput(title.c_str());
+    vtkTextProperty* tp = heading->GetTextProperty();
+    tp->SetFontSize(std::max(12, height / 28));
+    tp->SetColor(0.05, 0.05, 0.05);
+    tp->BoldOn();
+    tp->SetJustificationToCentered();
+    tp->SetVerticalJustificationToTop();
+    heading->SetDisplayPosition(width / 2, height - height / 40);
+    renderer->AddActor2D(heading);
+
+    if (settings.color_by == ImageColoring::Orientation) {
+      const double size = 0.22 * std::min(width, height);
+      addOrientationKey(*renderer, width - size - 3.5 * font, 2.5 * font, size, font);
+    } else {
+      addCoordinationBar(*renderer, *cn_colors, font);
+    }
+  });
+}
+
+}  // namespace cubepack::render
