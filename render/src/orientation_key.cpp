@@ -120,7 +120,7 @@ void addOrientationKey(vtkRenderer& renderer, double x0, double y0, double size,
   addLabel(renderer, "001", p001.x() - gap, p001.y(), font_size, VTK_TEXT_RIGHT);
   addLabel(renderer, "101", p101.x() + gap, p101.y(), font_size, VTK_TEXT_LEFT);
   addLabel(renderer, "111", p111.x() + gap, p111.y() + gap, font_size, VTK_TEXT_LEFT);
-  addLabel(renderer, "orientation of z (IPF, cubic)", x0 + size / 2, p111.y() + 3.2 * font_size, font_size,
+  addLabel(renderer, "IPF-Z key", x0 + size / 2, p111.y() + 2.4 * font_size, font_size,
            VTK_TEXT_CENTERED);
 }
 

@@ -134,7 +134,9 @@ std::vector<std::uint8_t> packingPng(const Snapshot& snapshot, const PackingFram
     camera->SetViewUp(0, 0, 1);
     camera->SetViewAngle(30);
     renderer->ResetCamera();
-    camera->Zoom(1.35);
+    camera->Zoom(1.05);
+    // The bed left of centre, leaving the right edge to the legend.
+    camera->SetWindowCenter(0.22, -0.06);
     renderer->ResetCameraClippingRange();
 
     vtkNew<vtkLightKit> lights;
@@ -154,7 +156,7 @@ std::vector<std::uint8_t> packingPng(const Snapshot& snapshot, const PackingFram
     renderer->AddActor2D(heading);
 
     if (settings.color_by == ImageColoring::Orientation) {
-      const double size = 0.22 * std::min(width, height);
+      const double size = 0.19 * std::min(width, height);
       addOrientationKey(*renderer, width - size - 3.5 * font, 2.5 * font, size, font);
     } else {
       addCoordinationBar(*renderer, *cn_colors, font);
