@@ -5,9 +5,11 @@ add_library(cubepack_app
   src/commands.cpp
   src/packing_job_runner.cpp
   src/packing_progress.cpp
+  src/render_command.cpp
+  src/packing_snapshots.cpp
 )
 target_include_directories(cubepack_app PUBLIC include PRIVATE src)
-target_link_libraries(cubepack_app PUBLIC cubepack_io cubepack_engine)
+target_link_libraries(cubepack_app PUBLIC cubepack_io cubepack_render cubepack_engine)
 
 add_executable(cubepack src/main.cpp)
 target_link_libraries(cubepack PRIVATE cubepack_app CLI11::CLI11)

@@ -90,7 +90,10 @@ TEST_F(PackingCli, ValidatePrintsTheFilledJobWithEverySection) {
   EXPECT_EQ(j["vibration"]["gamma"], 2.0);
   EXPECT_EQ(j["vibration"]["cycles"], 100.0);
   EXPECT_EQ(j["relax"], json::parse(R"({"settle_energy": 1e-6, "min_time": 0.1, "max_time": 20.0})"));
-  EXPECT_EQ(j["output"], json::parse(R"({"progress_every": 0, "checkpoint_every": 120.0, "probe_samples": 20000})"));
+  EXPECT_EQ(j["output"], json::parse(R"({"progress_every": 0, "checkpoint_every": 120.0, "probe_samples": 20000,
+                                          "snapshots_every_cycles": 10,
+                                          "png": {"color_by": "orientation", "cut": false, "hide_walls": false,
+                                                  "width": 1280, "height": 960, "snapshots": false}})"));
   EXPECT_EQ(j["time_step"], "auto");
   EXPECT_EQ(j["gravity"], json::parse("[0.0, 0.0, -9.81]"));
 
@@ -140,6 +143,12 @@ TEST_F(PackingCli, BadPackingInputsExit2NamingTheField) {
       {{{"pour", {{"fill_fraction", 0.9}}}}, "pour.fill_fraction: must lie in (0, 0.5]"},
       {{{"relax", {{"min_time", 1}, {"max_time", 0.5}}}}, "relax.max_time: must be > 0 and >= min_time"},
       {{{"output", {{"probe_samples", 5}}}}, "output.probe_samples: must be >= 100"},
+      {{{"output", {{"snapshots_every_cycles", -1}}}},
+       "output.snapshots_every_cycles: must be >= 0 (0: only at the end of the pour and at the end)"},
+      {{{"output", {{"png", {{"color_by", "speed"}}}}}}, R"(output.png.color_by: expected "orientation" or "cn")"},
+      {{{"output", {{"png", {{"cut", 1}}}}}}, "output.png.cut: expected true or false"},
+      {{{"output", {{"png", {{"width", 8}}}}}}, "output.png.width: must lie in 16 .. 16384 pixels"},
+      {{{"output", {{"png", {{"colour", "cn"}}}}}}, "output.png.colour: unknown field"},
       {{{"gravity", {0, 0, 0}}}, "gravity: a pour needs gravity"},
       {{{"duration", 1}},
        "duration: for explicit-body jobs; a vibrated-packing job runs its phases (vibration.cycles)"},

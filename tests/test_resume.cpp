@@ -211,6 +211,9 @@ TEST_F(Resume, KilledJobResumedFromItsCheckpointEndsBitForBitSlow) {
   EXPECT_EQ(lines(series_b).at(1).rfind("0,0,pour,", 0), 0u) << lines(series_b).at(1);
   EXPECT_EQ(withoutTimings(json::parse(readText(b / "summary.json"))),
             withoutTimings(json::parse(readText(a / "summary.json"))));
+  // The snapshot collection: those taken before the checkpoint kept, those after it taken again.
+  EXPECT_EQ(readText(b / "packing.pvd"), readText(a / "packing.pvd"));
+  EXPECT_EQ(readText(b / "packing.vtu").size(), readText(a / "packing.vtu").size());
 
   const auto resumed_nudged = cubepack({"run", "--resume", nudged.string()}, "nudged");
   ASSERT_EQ(resumed_nudged.code, 0) << resumed_nudged.err;

@@ -6,6 +6,7 @@
 #include <initializer_list>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 namespace cubepack {
 namespace {
@@ -400,11 +401,32 @@ void readVibration(Reader& r, const json& j, const std::string& path, PackingCon
   if (auto x = r.member(j, "phases", path, &Reader::vec3)) v.phases = {x->x(), x->y(), x->z()};
 }
 
+void readPngOutput(Reader& r, const json& j, const std::string& path, PngOutputConfig& png) {
+  if (!r.object(j, path, {"color_by", "cut", "hide_walls", "width", "height", "snapshots"})) return;
+  if (auto v = r.member(j, "color_by", path, &Reader::string)) {
+    if (*v == "orientation") png.color_by = PngOutputConfig::ColorBy::Orientation;
+    else if (*v == "cn") png.color_by = PngOutputConfig::ColorBy::Cn;
+    else r.fail(at(path, "color_by"), R"(expected "orientation" or "cn")");
+  }
+  for (auto [key, flag] : {std::pair<const char*, bool*>{"cut", &png.cut}, {"hide_walls", &png.hide_walls},
+                           {"snapshots", &png.snapshots}}) {
+    if (const auto it = j.find(key); it != j.end()) {
+      if (it->is_boolean()) *flag = it->get<bool>();
+      else r.fail(at(path, key), "expected true or false");
+    }
+  }
+  if (auto v = r.member(j, "width", path, &Reader::integer)) png.width = *v;
+  if (auto v = r.member(j, "height", path, &Reader::integer)) png.height = *v;
+}
+
 void readOutput(Reader& r, const json& j, const std::string& path, OutputConfig& o) {
-  if (!r.object(j, path, {"progress_every", "checkpoint_every", "probe_samples"})) return;
+  if (!r.object(j, path, {"progress_every", "checkpoint_every", "probe_samples", "snapshots_every_cycles", "png"}))
+    return;
   if (auto v = r.member(j, "progress_every", path, &Reader::integer)) o.progress_every = *v;
   if (auto v = r.member(j, "checkpoint_every", path, &Reader::number)) o.checkpoint_every = *v;
   if (auto v = r.member(j, "probe_samples", path, &Reader::integer)) o.probe_samples = *v;
+  if (auto v = r.member(j, "snapshots_every_cycles", path, &Reader::integer)) o.snapshots_every_cycles = *v;
+  if (const auto it = j.find("png"); it != j.end()) readPngOutput(r, *it, at(path, "png"), o.png);
 }
 
 /// One top-level key of a job and its reader.
@@ -562,6 +584,11 @@ void checkPacking(Checker& c, const JobConfig& job) {
   c.require(p.output.progress_every >= 0, "output.progress_every", "must be >= 0 (0: ten records per cycle)");
   c.require(p.output.checkpoint_every >= 0, "output.checkpoint_every", "must be >= 0");
   c.require(p.output.probe_samples >= 100, "output.probe_samples", "must be >= 100");
+  c.require(p.output.snapshots_every_cycles >= 0, "output.snapshots_every_cycles",
+            "must be >= 0 (0: only at the end of the pour and at the end)");
+  c.require(p.output.png.width >= 16 && p.output.png.width <= 16384, "output.png.width", "must lie in 16 .. 16384 pixels");
+  c.require(p.output.png.height >= 16 && p.output.png.height <= 16384, "output.png.height",
+            "must lie in 16 .. 16384 pixels");
 }
 
 }  // namespace
@@ -810,7 +837,15 @@ json packingJson(const PackingConfig& p) {
           {"output",
            {{"progress_every", p.output.progress_every},
             {"checkpoint_every", p.output.checkpoint_every},
-            {"probe_samples", p.output.probe_samples}}}};
+            {"probe_samples", p.output.probe_samples},
+            {"snapshots_every_cycles", p.output.snapshots_every_cycles},
+            {"png",
+             {{"color_by", p.output.png.color_by == PngOutputConfig::ColorBy::Cn ? "cn" : "orientation"},
+              {"cut", p.output.png.cut},
+              {"hide_walls", p.output.png.hide_walls},
+              {"width", p.output.png.width},
+              {"height", p.output.png.height},
+              {"snapshots", p.output.png.snapshots}}}}}};
 }
 
 }  // namespace

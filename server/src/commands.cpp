@@ -77,7 +77,8 @@ int runPackingCommand(const JobConfig& config, const RunOptions& options, std::o
         << ")\n"
         << "mean CN " << number(value(s["coordination"]["mean_in_region"]), "%.2f") << ", P4 "
         << number(value(s["order"]["p4"]), "%.3f") << ", S2 " << number(value(s["order"]["s2"]), "%.3f") << "\n"
-        << "outputs in " << folder.string() << "/ (job.json, series.csv, summary.json, result.h5), "
+        << "outputs in " << folder.string()
+        << "/ (job.json, series.csv, summary.json, result.h5, packing.vtu, packing.pvd, packing.png, density.png), "
         << number(value(s["wall_time_s"]), "%.0f") << " s wall time\n";
     return kExitOk;
   } catch (const SimulationError& e) {

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cubepack/app/commands.hpp"
+#include "cubepack/app/render_command.hpp"
 #include "cubepack/io/job_config.hpp"
 
 int main(int argc, char** argv) {
@@ -37,6 +38,17 @@ int main(int argc, char** argv) {
                                                   "or its errors as 'field: message' on stderr (exit 2)");
   validate->add_option("job", validate_job, "The job file (JSON)")->required();
 
+  RenderCommandOptions render_options;
+  auto* render = app.add_subcommand("render", "Draw the final packing of a result file as a PNG (shaded cubes, "
+                                              "colour legend, title)");
+  render->add_option("result", render_options.result, "A result.h5 written by cubepack run")->required();
+  render->add_option("--color-by", render_options.color_by, "orientation (inverse pole figure, default) or cn");
+  render->add_flag("--cut", render_options.cut, "Leave out the half of the bed nearer the viewer, showing the interior");
+  render->add_flag("--hide-walls", render_options.hide_walls, "Draw the container's floor only");
+  render->add_option("--width", render_options.width, "Image width in pixels (1280)");
+  render->add_option("--height", render_options.height, "Image height in pixels (960)");
+  render->add_option("--out,-o", render_options.out, "The PNG (default: packing.png beside the result file)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -61,5 +73,6 @@ int main(int argc, char** argv) {
   }
   if (*validate) return validateCommand(validate_job, std::cout, std::cerr);
   if (*analyze) return analyzeCommand(analyze_file, std::cout, std::cerr);
+  if (*render) return renderCommand(render_options, std::cout, std::cerr);
   return kExitBadInput;
 }

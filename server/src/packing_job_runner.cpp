@@ -5,7 +5,9 @@
 #include <optional>
 #include <stdexcept>
 
+#include "cubepack/app/packing_snapshots.hpp"
 #include "cubepack/io/checkpoint_file.hpp"
+#include "cubepack/io/job_config.hpp"
 #include "cubepack/io/result_file.hpp"
 #include "cubepack/io/series_csv.hpp"
 #include "cubepack/io/summary_json.hpp"
@@ -49,6 +51,11 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
   double wall_before = 0;  // wall time of earlier sessions of a resumed job (s)
   std::optional<analysis::PackingAnalysis> loose;
   const analysis::AnalysisSettings settings = jobAnalysisSettings(packing.job());
+  // The output settings from the filled-in job, so every caller's job gets the snapshots and pictures it asks for.
+  const JobParse parsed = parseJobConfig(job_document);
+  PackingSnapshots snapshots(options.out, document.value("name", "job"),
+                             parsed.ok() ? parsed.config.packing.output : OutputConfig{},
+                             packing.job().vibration.frequency);
 
   if (options.resume) {
     const Checkpoint checkpoint = readCheckpoint(checkpoint_path);
@@ -61,6 +68,7 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
       throw std::runtime_error(checkpoint_path.string() + " belongs to another job (its job.json differs)");
     packing.restore(checkpoint.protocol, checkpoint.dynamics);
     series = checkpoint.series;
+    snapshots.replay(series, packing.protocolState().vibration_start);
     const auto state = nlohmann::json::parse(checkpoint.runner_state);
     wall_before = state.value("wall_time", 0.0);
     if (std::filesystem::exists(loose_path))
@@ -94,6 +102,7 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
       return {false, {}};
     }
     const Phase before = packing.phase();
+    const ProgressRecord previous = series.back();
     const ProgressRecord record = packing.advance();
     series.push_back(record);
     csv.append(record);
@@ -111,6 +120,8 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
       writeResultFile(loose_tmp, loose_file, ResultAnalyses{std::nullopt, loose});
       std::filesystem::rename(loose_tmp, loose_path);
     }
+    if (snapshots.due(previous, record, packing.protocolState().vibration_start))
+      snapshots.write(packing.snapshot(), record);
     if (options.checkpoint_every > 0 &&
         std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= options.checkpoint_every) {
       checkpoint();
@@ -151,6 +162,7 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
   result.series = series;
   result.checkpoint = Checkpoint{job_json, packing.protocolState(), packing.simulation().dynamicState(), series, runnerState()};
   writeResultFile(options.out / "result.h5", result, ResultAnalyses{final_packing, loose});
+  snapshots.writeFinal(final_state, series, *loose, final_packing);
   return {true, summary};
 }
 

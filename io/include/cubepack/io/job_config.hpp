@@ -35,11 +35,25 @@ struct RecordConfig {
   int every_steps = 100;  ///< one record every this many steps, plus step 0 and the last step (-)
 };
 
+/// The pictures of a vibrated-packing job: packing.png and, when asked, one per snapshot.
+struct PngOutputConfig {
+  enum class ColorBy { Orientation, Cn };
+  ColorBy color_by = ColorBy::Orientation;  ///< packing.png coloured by orientation (IPF) or coordination number
+  bool cut = false;               ///< leave out the half of the bed nearer the viewer, showing the interior
+  bool hide_walls = false;        ///< draw the floor only
+  int width = 1280;               ///< (pixels)
+  int height = 960;               ///< (pixels)
+  bool snapshots = false;         ///< also packing_NNNN.png beside each snapshot packing_NNNN.vtu
+};
+
 /// What a vibrated-packing job writes besides its results.
 struct OutputConfig {
   long progress_every = 0;        ///< steps between progress records (-); 0: ten per vibration cycle
   double checkpoint_every = 120;  ///< wall time between checkpoints (s); 0: only when stopped
   long probe_samples = 20000;     ///< density sample points of a progress record (-)
+  int snapshots_every_cycles = 10;  ///< vibration cycles between snapshots packing_NNNN.vtu (-); 0: only at the
+                                    ///< end of the pour and at the end
+  PngOutputConfig png;
 };
 
 /// The vibrated-packing part of a job (docs/physics.md §4-5).

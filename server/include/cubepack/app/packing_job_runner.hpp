@@ -1,7 +1,8 @@
 #pragma once
 // Runs a vibrated-packing job (pour -> vibrate -> relax) and writes its outputs (docs/architecture.md, "A job's
-// outputs"): job.json, series.csv as records come, checkpoint.h5 every few minutes of wall time, and at the end
-// summary.json and result.h5. The CLI and the server both call it.
+// outputs"): job.json, series.csv as records come, checkpoint.h5 every few minutes of wall time, snapshots for
+// ParaView (packing_snapshots.hpp), and at the end summary.json, result.h5, packing.vtu and the pictures. The CLI
+// and the server both call it.
 #include <filesystem>
 #include <functional>
 #include <string>

@@ -1,0 +1,98 @@
+#include "cubepack/app/packing_snapshots.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "cubepack/render/density_plot.hpp"
+#include "cubepack/render/packing_image.hpp"
+#include "cubepack/render/png_bytes.hpp"
+#include "cubepack/render/vtu_file.hpp"
+
+namespace cubepack {
+
+namespace {
+
+std::string numbered(int index, const char* extension) {
+  char name[32];
+  std::snprintf(name, sizeof name, "packing_%04d.%s", index, extension);
+  return name;
+}
+
+render::PackingImageSettings imageSettings(const PngOutputConfig& png, render::ImageColoring coloring) {
+  render::PackingImageSettings s;
+  s.color_by = coloring;
+  s.cut = png.cut;
+  s.hide_walls = png.hide_walls;
+  s.width = png.width;
+  s.height = png.height;
+  return s;
+}
+
+render::ImageColoring configured(const PngOutputConfig& png) {
+  return png.color_by == PngOutputConfig::ColorBy::Cn ? render::ImageColoring::Coordination
+                                                      : render::ImageColoring::Orientation;
+}
+
+}  // namespace
+
+PackingSnapshots::PackingSnapshots(std::filesystem::path folder, std::string name, const OutputConfig& output,
+                                   double frequency)
+    : folder_(std::move(folder)), name_(std::move(name)), output_(output), frequency_(frequency) {}
+
+bool PackingSnapshots::due(const ProgressRecord& previous, const ProgressRecord& record, double vibration_start) const {
+  if (previous.phase == Phase::Pour && record.phase != Phase::Pour) return true;  // the loose packing
+  const int every = output_.snapshots_every_cycles;
+  if (every <= 0 || vibration_start < 0 || frequency_ <= 0) return false;
+  if (previous.phase != Phase::Vibrate && record.phase != Phase::Vibrate) return false;
+  if (previous.phase == Phase::Pour) return false;
+  // The record that first passes a multiple of `every` cycles since the vibration began.
+  auto block = [&](double t) { return std::floor((t - vibration_start) * frequency_ / every + 1e-9); };
+  return block(record.time) > block(previous.time) && block(record.time) >= 1;
+}
+
+void PackingSnapshots::replay(const std::vector<ProgressRecord>& series, double vibration_start) {
+  entries_.clear();
+  for (std::size_t i = 1; i < series.size(); ++i)
+    if (due(series[i - 1], series[i], vibration_start))
+      entries_.push_back({series[i].time, numbered(static_cast<int>(entries_.size()), "vtu")});
+}
+
+void PackingSnapshots::write(const Snapshot& state, const ProgressRecord& record) {
+  const int index = static_cast<int>(entries_.size());
+  const render::PackingFrame frame{name_, record.time, phaseName(record.phase), record.density};
+  render::writePackingVtu(folder_ / numbered(index, "vtu"), state, frame);
+  if (output_.png.snapshots)
+    render::writeBytes(folder_ / numbered(index, "png"),
+                       render::packingPng(state, frame, imageSettings(output_.png, configured(output_.png))));
+  entries_.push_back({record.time, numbered(index, "vtu")});
+  render::writePvd(folder_ / "packing.pvd", entries_);
+}
+
+void PackingSnapshots::writeFinal(const Snapshot& state, const std::vector<ProgressRecord>& series,
+                                  const analysis::PackingAnalysis& loose, const analysis::PackingAnalysis& final_packing) {
+  ProgressRecord last = series.empty() ? ProgressRecord{} : series.back();
+  last.time = state.time;
+  last.phase = Phase::Done;
+  last.density = final_packing.density.solid;
+  write(state, last);
+  const render::PackingFrame frame{name_, state.time, phaseName(Phase::Done), final_packing.density.solid};
+  render::writePackingVtu(folder_ / "packing.vtu", state, frame);
+
+  const auto orientation =
+      render::packingPng(state, frame, imageSettings(output_.png, render::ImageColoring::Orientation));
+  const auto cn = render::packingPng(state, frame, imageSettings(output_.png, render::ImageColoring::Coordination));
+  render::writeBytes(folder_ / "packing_orientation.png", orientation);
+  render::writeBytes(folder_ / "packing_cn.png", cn);
+  render::writeBytes(folder_ / "packing.png",
+                     configured(output_.png) == render::ImageColoring::Coordination ? cn : orientation);
+
+  render::DensityPlotSettings plot;
+  plot.name = name_;
+  plot.loose_density = loose.density.solid;
+  plot.final_density = final_packing.density.solid;
+  plot.width = output_.png.width;
+  plot.height = output_.png.height;
+  render::writeBytes(folder_ / "density.png", render::densityPlotPng(series, plot));
+}
+
+}  // namespace cubepack
