@@ -3,6 +3,13 @@ include(GoogleTest)
 
 # Every tests/test_*.cpp is one test executable linked against the whole project; its cases are
 # registered with CTest one by one.
+# Sanitizer build: Mesa's software OpenGL keeps per-process allocations until exit; those (and only those) are
+# not reported as leaks. Tests that run the cubepack executable pass the setting on to it.
+set(CUBEPACK_TEST_ENVIRONMENT "")
+if(CUBEPACK_SANITIZE)
+  set(CUBEPACK_TEST_ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_mesa.supp")
+endif()
+
 file(GLOB CUBEPACK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${CUBEPACK_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
@@ -20,5 +27,5 @@ foreach(source ${CUBEPACK_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE
     CUBEPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CUBEPACK_BINARY="$<TARGET_FILE_DIR:cubepack>/cubepack")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${CUBEPACK_TEST_ENVIRONMENT}")
 endforeach()

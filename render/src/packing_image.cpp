@@ -87,7 +87,15 @@ std::vector<std::uint8_t> packingPng(const Snapshot& snapshot, const PackingFram
   const std::string title = titleOf(frame);
 
   return RenderService::shared().renderPng(width, height, [&](vtkRenderWindow& window) {
+    // The title in a band of its own along the top, so no bed reaches into it; the band takes the colour
+    // the scene's gradient ends in.
+    const double band = std::min(0.15, 1.9 * std::max(12, height / 28) / height);
+    vtkNew<vtkRenderer> title_band;
+    title_band->SetViewport(0, 1 - band, 1, 1);
+    title_band->SetBackground(0.82, 0.85, 0.9);
+    window.AddRenderer(title_band);
     vtkNew<vtkRenderer> renderer;
+    renderer->SetViewport(0, 0, 1, 1 - band);
     renderer->SetBackground(1.0, 1.0, 1.0);
     renderer->SetBackground2(0.82, 0.85, 0.9);
     renderer->GradientBackgroundOn();
@@ -136,7 +144,7 @@ std::vector<std::uint8_t> packingPng(const Snapshot& snapshot, const PackingFram
     renderer->ResetCamera();
     camera->Zoom(1.05);
     // The bed left of centre, leaving the right edge to the legend.
-    camera->SetWindowCenter(0.22, -0.06);
+    camera->SetWindowCenter(0.22, 0.0);
     renderer->ResetCameraClippingRange();
 
     vtkNew<vtkLightKit> lights;
@@ -151,9 +159,9 @@ std::vector<std::uint8_t> packingPng(const Snapshot& snapshot, const PackingFram
     tp->SetColor(0.05, 0.05, 0.05);
     tp->BoldOn();
     tp->SetJustificationToCentered();
-    tp->SetVerticalJustificationToTop();
-    heading->SetDisplayPosition(width / 2, height - height / 40);
-    renderer->AddActor2D(heading);
+    tp->SetVerticalJustificationToCentered();
+    heading->SetDisplayPosition(width / 2, static_cast<int>(height * (1 - band / 2)));
+    title_band->AddActor2D(heading);
 
     if (settings.color_by == ImageColoring::Orientation) {
       const double size = 0.19 * std::min(width, height);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <exception>
+#include <fstream>
 #include <ostream>
 
 #include <nlohmann/json.hpp>
@@ -45,11 +46,23 @@ int renderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
   } catch (const nlohmann::json::exception&) {
     // A job text that does not parse only costs the title its name.
   }
+  // The density the job reported: summary.json's final density when it lies beside the result (the 10^6-point
+  // measurement), else the last progress record's.
   for (auto r = result.series.rbegin(); r != result.series.rend(); ++r) {
     if (std::isfinite(r->density)) {
       frame.density = r->density;
       break;
     }
+  }
+  try {
+    std::ifstream summary(options.result.parent_path() / "summary.json");
+    if (summary) {
+      const nlohmann::json s = nlohmann::json::parse(summary);
+      if (s.contains("final_density") && s["final_density"]["solid"].is_number())
+        frame.density = s["final_density"]["solid"].get<double>();
+    }
+  } catch (const nlohmann::json::exception&) {
+    // An unreadable summary leaves the record's density.
   }
   render::PackingImageSettings settings;
   settings.color_by = *coloring;
