@@ -1,0 +1,114 @@
+// The live density-against-time chart of one job: uPlot, one point per progress record, the protocol's
+// phases shaded behind the curve.
+
+import uPlot from '/vendor/uPlot.esm.js';
+import { element } from './dom.js';
+import { kPhases } from './phase_colors.js';
+
+const kHeight_px = 260;
+
+export class DensityChart {
+  /** Draws into `container` (emptied first); `label` names the chart for screen readers. */
+  constructor(container, label) {
+    this.container = container;
+    this.times = [];
+    this.densities = [];
+    this.spans = [];  // [{ phase, start, end }] in simulated seconds, in order
+    this.redrawPending = false;
+
+    const plotHolder = element('div', { className: 'chart-plot', role: 'img', 'aria-label': label });
+    this.legend = element('ul', { className: 'phase-legend', 'aria-label': 'Phases' });
+    container.replaceChildren(plotHolder, this.legend);
+    container.dataset.points = '0';
+
+    this.plot = new uPlot(this.options(plotHolder.clientWidth || 600), [this.times, this.densities], plotHolder);
+    this.resizeObserver = new ResizeObserver(() => {
+      const width = plotHolder.clientWidth;
+      if (width > 0 && width !== this.plot.width) this.plot.setSize({ width, height: this.height() });
+    });
+    this.resizeObserver.observe(plotHolder);
+  }
+
+  height() {
+    return window.innerWidth < 600 ? 200 : kHeight_px;
+  }
+
+  options(width) {
+    return {
+      width,
+      height: this.height(),
+      legend: { show: false },
+      cursor: { drag: { x: false, y: false }, points: { size: 6 } },
+      scales: { x: { time: false }, y: { range: (u, min, max) => paddedRange(min, max) } },
+      axes: [
+        { label: 'simulated time (s)', labelSize: 20, size: 36, stroke: '#475569', grid: { stroke: '#e2e8f0' } },
+        { label: 'packing density', labelSize: 20, size: 56, stroke: '#475569', grid: { stroke: '#e2e8f0' },
+          values: (u, ticks) => ticks.map((v) => v.toFixed(3)) },
+      ],
+      series: [
+        {},
+        { label: 'density', stroke: '#1d4ed8', width: 2, spanGaps: false, points: { show: false } },
+      ],
+      hooks: { drawClear: [(u) => this.shadePhases(u)] },
+    };
+  }
+
+  /** Adds one progress record; the redraw waits for the next frame so a burst of records draws once. */
+  add(record) {
+    if (!Number.isFinite(record.time)) return;
+    this.times.push(record.time);
+    this.densities.push(Number.isFinite(record.density) ? record.density : null);
+    const phase = record.phase;
+    const last = this.spans[this.spans.length - 1];
+    if (last && last.phase === phase) last.end = record.time;
+    else {
+      if (last) last.end = record.time;
+      if (kPhases[phase]) this.spans.push({ phase, start: record.time, end: record.time });
+    }
+    if (!this.redrawPending) {
+      this.redrawPending = true;
+      requestAnimationFrame(() => this.redraw());
+    }
+  }
+
+  redraw() {
+    this.redrawPending = false;
+    this.plot.setData([this.times, this.densities]);
+    this.container.dataset.points = String(this.times.length);
+    this.updateLegend();
+  }
+
+  updateLegend() {
+    const seen = [...new Set(this.spans.map((span) => span.phase))];
+    if (this.legend.childElementCount === seen.length) return;
+    this.legend.replaceChildren(...seen.map((phase) => element('li', {},
+      element('span', { className: 'swatch', style: `background:${kPhases[phase].solid}` }),
+      kPhases[phase].label)));
+  }
+
+  shadePhases(u) {
+    const { ctx, bbox } = u;
+    ctx.save();
+    for (const span of this.spans) {
+      const left = Math.max(bbox.left, u.valToPos(span.start, 'x', true));
+      const right = Math.min(bbox.left + bbox.width, u.valToPos(span.end, 'x', true));
+      if (!(right > left)) continue;
+      ctx.fillStyle = kPhases[span.phase].fill;
+      ctx.fillRect(left, bbox.top, right - left, bbox.height);
+    }
+    ctx.restore();
+  }
+
+  destroy() {
+    this.resizeObserver.disconnect();
+    this.plot.destroy();
+  }
+}
+
+/** A y range around the data with a little room, never flatter than 0.01 so noise does not look like a cliff. */
+function paddedRange(min, max) {
+  if (!Number.isFinite(min) || !Number.isFinite(max)) return [0, 1];
+  const span = Math.max(max - min, 0.01);
+  const middle = (min + max) / 2;
+  return [middle - span * 0.6, middle + span * 0.6];
+}

@@ -1,0 +1,169 @@
+// One job in detail: its live density chart from the progress stream, the loose and current density,
+// a cancel button while it may still run, and when it is done its images, summary charts and files.
+
+import { ApiError, cancelJob } from './api_client.js';
+import { DensityChart } from './density_chart.js';
+import { element } from './dom.js';
+import { formatBytes, formatDensity, formatNumber, formatTime } from './format.js';
+import { isActive, phaseLabel, progressBar, statusBadge } from './job_status.js';
+import { followProgress } from './progress_stream.js';
+import { renderSummary } from './summary_charts.js';
+
+/** The rendered images a job may have, in the order they are shown, with their captions. */
+const kImages = [
+  ['packing.png', 'The packing'],
+  ['packing_orientation.png', 'Coloured by orientation'],
+  ['packing_cn.png', 'Coloured by coordination number'],
+  ['density.png', 'Density against time'],
+];
+
+export class JobView {
+  /** Shows job `id` in `container`; `onChanged()` asks the app to refresh the list (after a cancel). */
+  constructor(container, id, onChanged, onConnection) {
+    this.container = container;
+    this.id = id;
+    this.onChanged = onChanged;
+    this.job = null;
+    this.latest = null;       // the last progress record
+    this.filesKey = '';       // the file list last drawn, to redraw the outputs only when it changes
+    this.freeSummary = null;
+    this.stopStream = null;
+
+    this.title = element('h2', { id: 'job-heading', tabindex: '-1' }, 'Job');
+    this.badge = element('span');
+    this.cancelButton = element('button', { type: 'button', className: 'danger', hidden: true,
+      onclick: () => this.cancel() }, 'Cancel job');
+    this.message = element('p', { className: 'job-message', role: 'status', 'aria-live': 'polite' });
+    this.stats = element('dl', { className: 'stat-grid live-numbers' });
+    this.chartBox = element('div', { className: 'density-chart', id: 'density-chart' });
+    this.outputs = element('div', { className: 'outputs' });
+    container.replaceChildren(
+      element('header', { className: 'job-header' },
+        element('div', { className: 'job-title' }, this.title, this.badge),
+        this.cancelButton),
+      element('p', { className: 'job-id' }, 'id ', element('code', {}, id)),
+      this.message,
+      this.stats,
+      element('section', { 'aria-labelledby': 'chart-heading', className: 'panel-section' },
+        element('h3', { id: 'chart-heading' }, 'Packing density'),
+        this.chartBox),
+      this.outputs);
+    this.chart = new DensityChart(this.chartBox, 'Packing density against simulated time, phases shaded');
+    this.stopStream = followProgress(`/api/jobs/${encodeURIComponent(id)}/progress`, {
+      onRecord: (record) => {
+        this.latest = record;
+        this.chart.add(record);
+        this.renderStats();
+      },
+      onEnd: () => this.onChanged(),
+      onConnection,
+    });
+  }
+
+  /** Takes the job object from the server's latest answer. */
+  update(job) {
+    this.job = job;
+    this.title.textContent = job.name || 'Job';
+    this.badge.replaceChildren(statusBadge(job.status));
+    this.cancelButton.hidden = !isActive(job.status);
+    if (job.status === 'failed') this.message.textContent = `The job failed: ${job.error || 'no reason given'}`;
+    else if (job.status === 'cancelled') this.message.textContent = 'The job was cancelled.';
+    else if (job.status === 'queued') this.message.textContent = 'Waiting for a free worker.';
+    else this.message.textContent = '';
+    this.renderStats();
+    this.renderOutputs();
+  }
+
+  /** Shows that the server knows no job with this id. */
+  showMissing() {
+    this.title.textContent = 'Job not found';
+    this.message.textContent = 'The server knows no job with this id.';
+    this.cancelButton.hidden = true;
+  }
+
+  renderStats() {
+    const job = this.job || {};
+    const record = this.latest || {};
+    const density = Number.isFinite(record.density) ? record.density : job.density;
+    const time = Number.isFinite(record.time) ? record.time : job.time;
+    const meanCn = Number.isFinite(record.mean_cn) ? record.mean_cn : job.mean_cn;
+    const phase = record.phase || job.phase;
+    const stat = (term, value, key) => element('div', { dataset: { stat: key } }, element('dt', {}, term), element('dd', {}, value));
+    this.stats.replaceChildren(
+      stat('Phase', phaseLabel(phase), 'phase'),
+      stat('Progress', progressBar(job.status === 'done' ? 1 : job.progress, 'Progress of the job'), 'progress'),
+      stat('Simulated time', Number.isFinite(time) ? `${formatNumber(time, 3)} s` : '–', 'time'),
+      stat('Loose density', formatDensity(job.loose_density), 'loose-density'),
+      stat('Current density', formatDensity(density), 'density'),
+      stat('Mean CN', formatNumber(meanCn, 3), 'mean-cn'),
+      stat('Created', formatTime(job.created_at), 'created'),
+      stat('Finished', formatTime(job.finished_at), 'finished'));
+  }
+
+  renderOutputs() {
+    const files = Array.isArray(this.job.files) ? this.job.files : [];
+    const key = `${this.job.status}|${files.map((f) => `${f.name}:${f.size}`).join(',')}|${Boolean(this.job.summary)}`;
+    if (key === this.filesKey) return;
+    this.filesKey = key;
+    if (this.freeSummary) this.freeSummary();
+    this.freeSummary = null;
+    const sections = [];
+
+    const byName = new Map(files.map((file) => [file.name, file]));
+    const images = kImages.filter(([name]) => byName.has(name));
+    if (images.length > 0 && !isActive(this.job.status)) {
+      sections.push(element('section', { className: 'panel-section', 'aria-labelledby': 'images-heading' },
+        element('h3', { id: 'images-heading' }, 'Images'),
+        element('div', { className: 'image-grid' }, images.map(([name, caption]) => {
+          const url = `${byName.get(name).url}?inline=1&v=${byName.get(name).size}`;
+          return element('figure', { className: 'result-image' },
+            element('a', { href: url, target: '_blank', rel: 'noopener' },
+              element('img', { src: url, alt: `${caption} (${name})`, loading: 'lazy', dataset: { file: name } })),
+            element('figcaption', {}, caption));
+        }))));
+    }
+
+    if (this.job.summary) {
+      const charts = element('div', { className: 'summary-charts' });
+      sections.push(element('section', { className: 'panel-section', 'aria-labelledby': 'summary-heading' },
+        element('h3', { id: 'summary-heading' }, 'Summary'), charts));
+      this.pendingSummary = charts;
+    }
+
+    if (files.length > 0) {
+      sections.push(element('section', { className: 'panel-section', 'aria-labelledby': 'files-heading' },
+        element('h3', { id: 'files-heading' }, 'Files'),
+        element('ul', { className: 'file-list' }, files.map((file) => element('li', {},
+          element('a', { href: file.url, download: file.name, className: 'file-link' }, file.name),
+          element('span', { className: 'file-size' }, formatBytes(file.size)))))));
+    }
+
+    this.outputs.replaceChildren(...sections);
+    // The summary charts measure their width, so they are drawn once their section is in the page.
+    if (this.pendingSummary) {
+      this.freeSummary = renderSummary(this.pendingSummary, this.job.summary);
+      this.pendingSummary = null;
+    }
+  }
+
+  async cancel() {
+    this.cancelButton.disabled = true;
+    try {
+      const job = await cancelJob(this.id);
+      this.update(job);
+      this.message.textContent = job.status === 'cancelled' ? 'The job was cancelled.' : 'Cancelling: the job stops at its next record.';
+    } catch (error) {
+      if (error instanceof ApiError && error.status === 409) this.message.textContent = 'The job has already finished.';
+      else this.message.textContent = `Cancelling failed: ${error.message}`;
+    } finally {
+      this.cancelButton.disabled = false;
+      this.onChanged();
+    }
+  }
+
+  destroy() {
+    if (this.stopStream) this.stopStream();
+    if (this.freeSummary) this.freeSummary();
+    this.chart.destroy();
+  }
+}
