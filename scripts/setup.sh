@@ -29,7 +29,20 @@ for package in "${packages[@]}"; do
   fi
 done
 
+# The status page's front-end packages (uPlot; playwright-core for the browser test), exactly as the lock
+# file pins them: installed when web/node_modules is missing or older than the lock file.
+install_web_packages() {
+  local web_dir
+  web_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/web"
+  if [[ ! -d "$web_dir/node_modules" || "$web_dir/package-lock.json" -nt "$web_dir/node_modules" ]]; then
+    echo "setup: installing the status page's npm packages in $web_dir" >&2
+    (cd "$web_dir" && npm ci --no-audit --no-fund)
+    touch "$web_dir/node_modules"
+  fi
+}
+
 if [[ ${#missing[@]} -eq 0 ]]; then
+  install_web_packages
   exit 0
 fi
 
@@ -44,3 +57,4 @@ else
 fi
 "${as_root[@]}" apt-get update
 "${as_root[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
+install_web_packages

@@ -19,3 +19,15 @@ foreach(source ${CUBEPACK_TEST_SOURCES})
     CUBEPACK_BINARY="$<TARGET_FILE_DIR:cubepack>/cubepack")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The status page in Debian's Chromium, driven by playwright-core from web/node_modules (scripts/setup.sh
+# installs both). "Slow" in the name keeps it out of the sanitizer build: it runs a job and a browser.
+find_program(CUBEPACK_NODE node)
+if(CUBEPACK_NODE)
+  add_test(NAME BrowserStatusPageSlow
+    COMMAND ${CUBEPACK_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/status_page.test.mjs
+      $<TARGET_FILE:cubepack> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/browser)
+  set_tests_properties(BrowserStatusPageSlow PROPERTIES TIMEOUT 240)
+else()
+  message(WARNING "node not found: the browser test of the status page is not registered")
+endif()

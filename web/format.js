@@ -30,14 +30,14 @@ export function formatBytes(bytes) {
   return `${unit === 0 ? value : value.toFixed(1)} ${units[unit]}`;
 }
 
-/** An ISO 8601 UTC time as the viewer's local date and time, minutes precision; '–' when absent. */
+/** An ISO 8601 UTC time as the viewer's local "YYYY-MM-DD HH:MM:SS", short enough for a table cell. */
 export function formatTime(iso) {
   if (!iso) return '–';
   const date = new Date(iso);
   if (Number.isNaN(date.getTime())) return iso;
-  return date.toLocaleString(undefined, {
-    year: 'numeric', month: 'short', day: 'numeric', hour: '2-digit', minute: '2-digit', second: '2-digit',
-  });
+  const two = (n) => String(n).padStart(2, '0');
+  return `${date.getFullYear()}-${two(date.getMonth() + 1)}-${two(date.getDate())} `
+    + `${two(date.getHours())}:${two(date.getMinutes())}:${two(date.getSeconds())}`;
 }
 
 /** A duration in seconds as "1 h 02 min", "3 min 05 s" or "4.2 s". */

@@ -34,9 +34,8 @@ const kFieldGroups = [
   { legend: 'Vibration', fields: [
     { path: 'vibration.axis', label: 'Axis', kind: 'select', value: 'z',
       options: [['z', 'z (vertical)'], ['x', 'x'], ['y', 'y'], ['xyz', 'xyz (all three)']] },
-    { path: 'vibration.given', label: 'Given', kind: 'select', value: 'frequency+gamma', local: true,
-      options: [['frequency+gamma', 'Frequency f and Γ'], ['frequency+amplitude', 'Frequency f and amplitude A'],
-        ['amplitude+gamma', 'Amplitude A and Γ']] },
+    { path: 'vibration.given', label: 'Given by', kind: 'select', value: 'frequency+gamma', local: true,
+      options: [['frequency+gamma', 'f and Γ'], ['frequency+amplitude', 'f and A'], ['amplitude+gamma', 'A and Γ']] },
     { path: 'vibration.frequency', label: 'Frequency f', unit: 'Hz', kind: 'number', value: 50, when: (f) => gives(f, 'frequency') },
     { path: 'vibration.amplitude', label: 'Amplitude A', unit: 'm', kind: 'number', value: 0.0002, when: (f) => gives(f, 'amplitude') },
     { path: 'vibration.gamma', label: 'Γ = A(2πf)²/g', unit: '–', kind: 'number', value: 2, when: (f) => gives(f, 'gamma') },

@@ -1,0 +1,221 @@
+// The status page in a real browser against a real server: Debian's Chromium, headless, driven by
+// playwright-core. Submits a tiny job through the form, watches the chart gain points and the job finish,
+// downloads a result file, checks that a bad value shows the server's message next to its field, that the
+// page says so when the server is gone and recovers when it is back, and that the console stays clean.
+//
+// Usage: node status_page.test.mjs CUBEPACK_BINARY SOURCE_DIR OUTPUT_DIR
+// Screenshots (1280 and 400 px wide) and the downloaded file go to OUTPUT_DIR.
+
+import { spawn } from 'node:child_process';
+import fs from 'node:fs';
+import { createRequire } from 'node:module';
+import os from 'node:os';
+import path from 'node:path';
+import readline from 'node:readline';
+
+const [binary, sourceDir, outputDir] = process.argv.slice(2);
+if (!binary || !sourceDir || !outputDir) {
+  console.error('usage: node status_page.test.mjs CUBEPACK_BINARY SOURCE_DIR OUTPUT_DIR');
+  process.exit(2);
+}
+const webDir = path.join(sourceDir, 'web');
+// playwright-core lives in web/node_modules (installed by scripts/setup.sh), not beside this file.
+const { chromium } = createRequire(path.join(webDir, 'package.json'))('playwright-core');
+
+const kChromiumFlags = ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run',
+  '--disable-background-networking', '--disable-component-update', '--disable-sync'];
+const kServerStart_ms = 20000;
+const kJobFinish_ms = 90000;
+
+// A job that runs the whole protocol (pour, vibrate, relax) in a few seconds: 100 cubes of 2 spheres per
+// edge in a periodic 4a × 4a box, 5 cycles. Periodic so the density sampling region is not empty.
+const kTinyJob = {
+  name: 'browser-tiny', seed: '1', 'particle.count': '100', 'particle.side': '0.01',
+  'particle.spheres_per_edge': '2', 'container.width': '0.04', 'container.depth': '0.04',
+  'vibration.frequency': '50', 'vibration.gamma': '2', 'vibration.cycles': '5',
+};
+
+fs.mkdirSync(outputDir, { recursive: true });
+const scratch = fs.mkdtempSync(path.join(os.tmpdir(), 'cubepack-browser-'));
+const dataDir = path.join(scratch, 'data');
+let server = null;
+let context = null;
+let passed = 0;
+
+function check(condition, what) {
+  if (!condition) throw new Error(`check failed: ${what}`);
+  passed += 1;
+  console.log(`ok ${passed} - ${what}`);
+}
+
+/** Starts `cubepack serve` and resolves with the port of its "listening" log line. */
+function startServer(port) {
+  const child = spawn(binary, ['serve', '--port', String(port), '--data', dataDir, '--web', webDir, '--workers', '1'],
+    { stdio: ['ignore', 'inherit', 'pipe'] });
+  server = child;
+  return new Promise((resolve, reject) => {
+    const timer = setTimeout(() => reject(new Error('the server did not log "listening" in time')), kServerStart_ms);
+    child.on('exit', (code) => reject(new Error(`the server exited with ${code} before listening`)));
+    readline.createInterface({ input: child.stderr }).on('line', (line) => {
+      process.stderr.write(`server: ${line}\n`);
+      let entry = null;
+      try {
+        entry = JSON.parse(line);
+      } catch {
+        return;
+      }
+      if (entry.event === 'listening' && Number.isInteger(entry.port)) {
+        clearTimeout(timer);
+        resolve(entry.port);
+      }
+    });
+  });
+}
+
+function stopServer() {
+  if (!server || server.exitCode !== null) return Promise.resolve();
+  const child = server;
+  return new Promise((resolve) => {
+    child.on('exit', resolve);
+    child.kill('SIGTERM');
+  });
+}
+
+async function main() {
+  let port = await startServer(0);
+  const base = `http://127.0.0.1:${port}`;
+  console.log(`server on ${base}`);
+
+  context = await chromium.launchPersistentContext(path.join(scratch, 'profile'), {
+    executablePath: '/usr/bin/chromium', headless: true, args: kChromiumFlags,
+    viewport: { width: 1280, height: 900 }, acceptDownloads: true,
+  });
+  const page = context.pages()[0] || await context.newPage();
+  const consoleErrors = [];
+  let expectingErrors = false;  // while the server is deliberately down, refused requests are the point
+  page.on('console', (message) => {
+    if (message.type() === 'error' && !expectingErrors) consoleErrors.push(message.text());
+  });
+  page.on('pageerror', (error) => consoleErrors.push(`uncaught: ${error.message}`));
+
+  await page.goto(base + '/');
+  await page.waitForSelector('form.job-form');
+  check(await page.inputValue('[name="particle.count"]') === '400', 'the form is prefilled with the default job');
+
+  // A bad value: the server's own message appears next to that field.
+  await page.fill('[name="particle.count"]', '0');
+  const [rejected] = await Promise.all([
+    page.waitForResponse((response) => response.url().endsWith('/api/jobs') && response.request().method() === 'POST'),
+    page.click('button[type="submit"]'),
+  ]);
+  const rejection = await rejected.json();
+  check(rejected.status() === 400, 'the server rejects a job with 0 cubes');
+  const countError = page.locator('[data-error-for="particle.count"]');
+  await countError.waitFor({ state: 'visible' });
+  const serverMessage = (rejection.errors || []).find((entry) => entry.field === 'particle.count')?.error || rejection.error;
+  check((await countError.textContent()).includes(serverMessage), `the count field shows the server's message "${serverMessage}"`);
+  check(await page.getAttribute('[name="particle.count"]', 'aria-invalid') === 'true', 'the count field is marked invalid');
+  check(await page.evaluate(() => document.activeElement.name) === 'particle.count', 'the focus moves to the invalid field');
+  await page.screenshot({ path: path.join(outputDir, 'field-error-1280.png') });
+  // Chromium logs every 4xx answer to the console; this one was asked for.
+  const rejectedLog = consoleErrors.findIndex((text) => text.includes('status of 400'));
+  if (rejectedLog >= 0) consoleErrors.splice(rejectedLog, 1);
+
+  // The tiny job, submitted from the keyboard (Enter in a field).
+  for (const [name, value] of Object.entries(kTinyJob)) await page.fill(`[name="${name}"]`, value);
+  await page.check('[name="container.periodic_xy"]');
+  const [accepted] = await Promise.all([
+    page.waitForResponse((response) => response.url().endsWith('/api/jobs') && response.request().method() === 'POST'),
+    page.press('[name="vibration.cycles"]', 'Enter'),
+  ]);
+  check(accepted.status() === 201, 'the server accepts the tiny job');
+  const created = await accepted.json();
+  await page.waitForFunction((id) => window.location.hash === `#job=${id}`, created.id);
+  check(!(await page.isVisible('[data-error-for="particle.count"]')), 'the field error is gone after a good submission');
+  await page.waitForSelector(`.job-table tr[data-job-id="${created.id}"]`);
+  check(true, 'the job appears in the job list');
+
+  // The chart gains points while the job runs.
+  const points = () => page.getAttribute('#density-chart', 'data-points').then(Number);
+  await page.waitForFunction(() => Number(document.querySelector('#density-chart')?.dataset.points) > 0, null, { timeout: kJobFinish_ms });
+  const early = await points();
+  await page.waitForFunction((n) => Number(document.querySelector('#density-chart').dataset.points) > n, early, { timeout: kJobFinish_ms });
+  check(await points() > early, `the chart gains points (${early} → ${await points()})`);
+  await page.screenshot({ path: path.join(outputDir, 'running-1280.png'), fullPage: true });
+
+  // The job finishes; its images (when the renderer wrote them) and files appear.
+  await page.waitForSelector('#job-view .badge-done', { timeout: kJobFinish_ms });
+  check(true, 'the job view shows the job done');
+  const done = await (await page.request.get(`${base}/api/jobs/${created.id}`)).json();
+  const fileNames = done.files.map((file) => file.name);
+  await page.waitForSelector('.file-list a.file-link');
+  const records = (await (await page.request.get(`${base}/api/jobs/${created.id}/progress`)).text()).trim().split('\n');
+  await page.waitForFunction((n) => Number(document.querySelector('#density-chart').dataset.points) >= n, records.length);
+  check(await points() === records.length, `the chart holds every progress record (${records.length})`);
+  check(/\d\.\d{4}/.test(await page.textContent('[data-stat="loose-density"] dd')), 'the loose density is shown');
+  check(/\d\.\d{4}/.test(await page.textContent('[data-stat="density"] dd')), 'the current density is shown');
+  await page.waitForSelector('.summary-charts canvas');
+  check(await page.locator('.summary-charts canvas').count() >= 2, 'the summary has its small charts');
+  if (fileNames.includes('packing.png')) {
+    const image = page.locator('img[data-file="packing.png"]');
+    await image.scrollIntoViewIfNeeded();
+    await page.waitForFunction(() => document.querySelector('img[data-file="packing.png"]')?.naturalWidth > 0);
+    check(true, 'the packing image is shown');
+  } else {
+    console.log('# the server lists no packing.png for this job: the image check is skipped');
+  }
+  for (const name of fileNames) {
+    check(await page.locator(`.file-list a[download="${name}"]`).count() === 1, `a download link for ${name}`);
+  }
+
+  // A download link gives the file.
+  const [download] = await Promise.all([
+    page.waitForEvent('download'),
+    page.click('.file-list a[download="summary.json"]'),
+  ]);
+  const saved = path.join(outputDir, 'downloaded-summary.json');
+  await download.saveAs(saved);
+  const listed = done.files.find((file) => file.name === 'summary.json');
+  check(fs.statSync(saved).size === listed.size, `the downloaded summary.json has the listed size (${listed.size} B)`);
+  check(JSON.parse(fs.readFileSync(saved, 'utf8')).steps === done.summary.steps, 'the downloaded summary.json is the job\'s');
+
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.screenshot({ path: path.join(outputDir, 'done-1280.png'), fullPage: true });
+  await page.setViewportSize({ width: 400, height: 860 });
+  await page.waitForTimeout(300);  // the charts follow their new width on the next frame
+  await page.screenshot({ path: path.join(outputDir, 'done-400.png'), fullPage: true });
+  const pageWidth = await page.evaluate(() => document.documentElement.scrollWidth);
+  const wideElements = await page.evaluate(() => [...document.querySelectorAll('body *')]
+    .filter((node) => node.getBoundingClientRect().right > 401 && !node.closest('[hidden]'))
+    .slice(0, 5).map((node) => `${node.tagName.toLowerCase()}.${node.className}`));
+  check(pageWidth <= 400, `nothing overflows sideways at 400 px (page ${pageWidth} px wide${
+    wideElements.length ? `; too wide: ${wideElements.join(', ')}` : ''})`);
+  await page.setViewportSize({ width: 1280, height: 900 });
+
+  check(consoleErrors.length === 0, `no errors in the browser console${consoleErrors.length ? `: ${consoleErrors.join(' | ')}` : ''}`);
+
+  // The server goes away: the page says so; it comes back on the same port: the page recovers.
+  expectingErrors = true;
+  await stopServer();
+  await page.waitForSelector('#connection-banner', { state: 'visible', timeout: 15000 });
+  check((await page.textContent('#connection-banner')).includes('unreachable'), 'the page says the server is unreachable');
+  await page.screenshot({ path: path.join(outputDir, 'unreachable-1280.png') });
+  port = await startServer(port);
+  await page.waitForSelector('#connection-banner', { state: 'hidden', timeout: 15000 });
+  check(true, 'the page reconnects when the server is back');
+  await page.waitForSelector(`.job-table tr[data-job-id="${created.id}"]`);
+  check(true, 'the job list is back after reconnecting');
+}
+
+try {
+  await main();
+  console.log(`${passed} passed, 0 failed`);
+} catch (error) {
+  console.error(error.stack || String(error));
+  console.log(`${passed} passed, 1 failed`);
+  process.exitCode = 1;
+} finally {
+  if (context) await context.close().catch(() => {});
+  await stopServer();
+  fs.rmSync(scratch, { recursive: true, force: true });
+}
