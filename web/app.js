@@ -9,9 +9,9 @@ import { JobView } from './job_view.js';
 const kPollInterval_ms = 2000;
 
 const banner = document.getElementById('connection-banner');
-const viewPanel = document.getElementById('job-panel');
 const viewBox = document.getElementById('job-view');
 const list = new JobList(document.getElementById('job-list'));
+const placeholder = viewBox.firstElementChild;
 let view = null;
 let jobs = [];
 let pollTimer = null;
@@ -40,8 +40,10 @@ function showSelected({ focus = false } = {}) {
   if (view && view.id === id) return;
   if (view) view.destroy();
   view = null;
-  viewPanel.hidden = !id;
-  if (!id) return;
+  if (!id) {
+    viewBox.replaceChildren(placeholder);
+    return;
+  }
   view = new JobView(viewBox, id, () => poll(), (connected) => {
     streamConnected = connected;
     showConnection();

@@ -42,8 +42,7 @@ export class DensityChart {
       scales: { x: { time: false }, y: { range: (u, min, max) => paddedRange(min, max) } },
       axes: [
         { label: 'simulated time (s)', labelSize: 20, size: 36, stroke: '#475569', grid: { stroke: '#e2e8f0' } },
-        { label: 'packing density', labelSize: 20, size: 56, stroke: '#475569', grid: { stroke: '#e2e8f0' },
-          values: (u, ticks) => ticks.map((v) => v.toFixed(3)) },
+        { label: 'packing density', labelSize: 20, size: 60, stroke: '#475569', grid: { stroke: '#e2e8f0' } },
       ],
       series: [
         {},

@@ -95,7 +95,7 @@ export class JobView {
       stat('Simulated time', Number.isFinite(time) ? `${formatNumber(time, 3)} s` : '–', 'time'),
       stat('Loose density', formatDensity(job.loose_density), 'loose-density'),
       stat('Current density', formatDensity(density), 'density'),
-      stat('Mean CN', formatNumber(meanCn, 3), 'mean-cn'),
+      stat('Mean CN (region)', formatNumber(meanCn, 3), 'mean-cn'),
       stat('Created', formatTime(job.created_at), 'created'),
       stat('Finished', formatTime(job.finished_at), 'finished'));
   }

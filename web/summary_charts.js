@@ -44,7 +44,7 @@ export function renderSummary(container, summary) {
     small('Radial distribution g(r)', 'Radial distribution function of cube centres',
       (holder, width) => new uPlot(smallOptions(width, 'r (mm)', 'g(r)', {
         stroke: '#0f766e', width: 1.5, points: { show: false },
-      }, { x: { time: false } }), [r, rdf.g], holder));
+      }, { x: { time: false }, y: { range: (u, min, max) => [0, Math.max(1.5, max * 1.1)] } }), [r, rdf.g], holder));
   }
 
   if (summary.order) container.append(orderParameters(summary.order));
@@ -77,8 +77,8 @@ function headlineNumbers(summary) {
     ['Loose density', formatDensity(loose)],
     ['Final density', formatDensity(final)],
     ['Density gain', Number.isFinite(summary.density_gain) ? `${summary.density_gain >= 0 ? '+' : ''}${summary.density_gain.toFixed(4)}` : '–'],
-    ['Mean CN', formatNumber(summary.coordination && summary.coordination.mean)],
-    ['Steps', Number.isFinite(summary.steps) ? summary.steps.toLocaleString() : '–'],
+    ['Mean CN (region)', formatNumber(summary.coordination && summary.coordination.mean_in_region)],
+    ['Mean CN (all)', formatNumber(summary.coordination && summary.coordination.mean)],
     ['Wall time', formatDuration(summary.wall_time_s)],
   ];
   return element('dl', { className: 'stat-grid summary-numbers' },

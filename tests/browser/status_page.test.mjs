@@ -57,13 +57,14 @@ function startServer(port) {
     const timer = setTimeout(() => reject(new Error('the server did not log "listening" in time')), kServerStart_ms);
     child.on('exit', (code) => reject(new Error(`the server exited with ${code} before listening`)));
     readline.createInterface({ input: child.stderr }).on('line', (line) => {
-      process.stderr.write(`server: ${line}\n`);
       let entry = null;
       try {
         entry = JSON.parse(line);
       } catch {
+        process.stderr.write(`server: ${line}\n`);
         return;
       }
+      if (entry.event !== 'request') process.stderr.write(`server: ${line}\n`);  // one per poll: too many
       if (entry.event === 'listening' && Number.isInteger(entry.port)) {
         clearTimeout(timer);
         resolve(entry.port);
@@ -184,6 +185,7 @@ async function main() {
   await page.setViewportSize({ width: 400, height: 860 });
   await page.waitForTimeout(300);  // the charts follow their new width on the next frame
   await page.screenshot({ path: path.join(outputDir, 'done-400.png'), fullPage: true });
+  await page.locator('#job-panel').screenshot({ path: path.join(outputDir, 'job-400.png') });
   const pageWidth = await page.evaluate(() => document.documentElement.scrollWidth);
   const wideElements = await page.evaluate(() => [...document.querySelectorAll('body *')]
     .filter((node) => node.getBoundingClientRect().right > 401 && !node.closest('[hidden]'))
