@@ -35,7 +35,7 @@ export function renderSummary(container, summary) {
       (holder, width) => new uPlot(smallOptions(width, 'CN', 'cubes', {
         stroke: '#1d4ed8', fill: 'rgba(29, 78, 216, 0.55)', width: 1,
         paths: uPlot.paths.bars({ size: [0.7, 40] }), points: { show: false },
-      }, { x: { time: false, range: [-0.5, cn.length - 0.5] } }), [cn, histogram], holder));
+      }, { x: { time: false, range: [-0.5, cn.length - 0.5] } }, { incrs: [1, 2, 5, 10, 20] }), [cn, histogram], holder));
   }
 
   const rdf = summary.rdf;
@@ -55,7 +55,8 @@ export function renderSummary(container, summary) {
   };
 }
 
-function smallOptions(width, xLabel, yLabel, series, scales) {
+/** `xAxis` adds to the x axis, e.g. whole-number tick steps for counts. */
+function smallOptions(width, xLabel, yLabel, series, scales, xAxis = {}) {
   return {
     width,
     height: kSmallHeight_px,
@@ -63,7 +64,7 @@ function smallOptions(width, xLabel, yLabel, series, scales) {
     cursor: { show: false },
     scales,
     axes: [
-      { label: xLabel, labelSize: 16, size: 30, stroke: '#475569', grid: { stroke: '#eef2f7' }, font: '11px system-ui' },
+      { label: xLabel, labelSize: 16, size: 30, stroke: '#475569', grid: { stroke: '#eef2f7' }, font: '11px system-ui', ...xAxis },
       { label: yLabel, labelSize: 16, size: 40, stroke: '#475569', grid: { stroke: '#eef2f7' }, font: '11px system-ui' },
     ],
     series: [{}, series],

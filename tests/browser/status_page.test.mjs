@@ -182,6 +182,24 @@ async function main() {
 
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: path.join(outputDir, 'done-1280.png'), fullPage: true });
+
+  // A long job, cancelled with the keyboard from its view while it runs.
+  await page.fill('[name="name"]', 'browser-cancel');
+  await page.fill('[name="vibration.cycles"]', '1000');
+  const [long] = await Promise.all([
+    page.waitForResponse((response) => response.url().endsWith('/api/jobs') && response.request().method() === 'POST'),
+    page.click('button[type="submit"]'),
+  ]);
+  const longJob = await long.json();
+  await page.waitForFunction((id) => window.location.hash === `#job=${id}`, longJob.id);
+  await page.waitForSelector('#job-view .badge-running', { timeout: kJobFinish_ms });
+  await page.focus('#job-view button.danger');
+  await page.keyboard.press('Enter');
+  await page.waitForSelector('#job-view .badge-cancelled', { timeout: kJobFinish_ms });
+  check(true, 'the cancel button stops a running job');
+  check(await page.isHidden('#job-view button.danger'), 'the cancel button is gone once the job has ended');
+  await page.goto(`${base}/#job=${created.id}`);
+  await page.waitForSelector('#job-view .badge-done');
   await page.setViewportSize({ width: 400, height: 860 });
   await page.waitForTimeout(300);  // the charts follow their new width on the next frame
   await page.screenshot({ path: path.join(outputDir, 'done-400.png'), fullPage: true });
