@@ -1,7 +1,7 @@
 // The status page: polls the server for its jobs, shows the one named in the URL fragment (#job=<id>),
 // and says so while the server cannot be reached.
 
-import { getJob, listJobs, onReachabilityChange } from './api_client.js';
+import { getJob, listJobs, onReachabilityChange } from './server_api.js';
 import { JobForm } from './job_form.js';
 import { JobList } from './job_list.js';
 import { JobView } from './job_view.js';

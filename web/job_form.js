@@ -2,7 +2,7 @@
 // `cubepack validate examples/default.json`, built into the job JSON that `cubepack run` reads. The server
 // validates; its messages are shown next to the field they name.
 
-import { ApiError, submitJob } from './api_client.js';
+import { ApiError, submitJob } from './server_api.js';
 import { element } from './dom.js';
 
 // Which two of frequency, amplitude and Γ the job gives; the server derives the third.

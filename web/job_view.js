@@ -1,9 +1,10 @@
 // One job in detail: its live density chart from the progress stream, the loose and current density,
 // a cancel button while it may still run, and when it is done its images, summary charts and files.
 
-import { ApiError, cancelJob } from './api_client.js';
+import { ApiError, cancelJob } from './server_api.js';
 import { DensityChart } from './density_chart.js';
 import { element } from './dom.js';
+import { downloadLink, resultImage } from './file_links.js';
 import { formatBytes, formatDensity, formatNumber, formatTime } from './format.js';
 import { isActive, phaseLabel, progressBar, statusBadge } from './job_status.js';
 import { followProgress } from './progress_stream.js';
@@ -115,11 +116,9 @@ export class JobView {
       sections.push(element('section', { className: 'panel-section', 'aria-labelledby': 'images-heading' },
         element('h3', { id: 'images-heading' }, 'Images'),
         element('div', { className: 'image-grid' }, images.map(([name, caption]) => {
-          const url = `${byName.get(name).url}?inline=1&v=${byName.get(name).size}`;
           return element('figure', { className: 'result-image' },
-            element('a', { href: url, target: '_blank', rel: 'noopener' },
-              element('img', { src: url, alt: `${caption} (${name})`, loading: 'lazy', dataset: { file: name } })),
-            element('figcaption', {}, caption));
+            resultImage(byName.get(name).url, `${caption} (${name})`, name),
+            element('figcaption', {}, caption, ' · ', downloadLink(byName.get(name).url, name, 'download')));
         }))));
     }
 
@@ -134,7 +133,7 @@ export class JobView {
       sections.push(element('section', { className: 'panel-section', 'aria-labelledby': 'files-heading' },
         element('h3', { id: 'files-heading' }, 'Files'),
         element('ul', { className: 'file-list' }, files.map((file) => element('li', {},
-          element('a', { href: file.url, download: file.name, className: 'file-link' }, file.name),
+          downloadLink(file.url, file.name),
           element('span', { className: 'file-size' }, formatBytes(file.size)))))));
     }
 

@@ -2,7 +2,7 @@
 // Without a token it uses EventSource, which reconnects by itself and resumes with Last-Event-ID; with a
 // token (which EventSource cannot send) it reads the NDJSON stream with fetch and resumes with ?after=n.
 
-import { authHeaders, hasToken } from './api_client.js';
+import { authHeaders, hasToken } from './server_api.js';
 
 const kRetryDelay_ms = 2000;
 

@@ -78,8 +78,8 @@ function headlineNumbers(summary) {
     ['Loose density', formatDensity(loose)],
     ['Final density', formatDensity(final)],
     ['Density gain', Number.isFinite(summary.density_gain) ? `${summary.density_gain >= 0 ? '+' : ''}${summary.density_gain.toFixed(4)}` : '–'],
-    ['Mean CN (region)', formatNumber(summary.coordination && summary.coordination.mean_in_region)],
-    ['Mean CN (all)', formatNumber(summary.coordination && summary.coordination.mean)],
+    ['CN (region)', formatNumber(summary.coordination && summary.coordination.mean_in_region)],
+    ['CN (all cubes)', formatNumber(summary.coordination && summary.coordination.mean)],
     ['Wall time', formatDuration(summary.wall_time_s)],
   ];
   return element('dl', { className: 'stat-grid summary-numbers' },
