@@ -19,7 +19,10 @@ const kImages = [
 ];
 
 export class JobView {
-  /** Shows job `id` in `container`; `onChanged()` asks the app to refresh the list (after a cancel). */
+  /**
+   * Shows job `id` in `container`. `onChanged()` asks the app to poll again (after a cancel, or when the
+   * job's stream has ended); `onConnection(connected)` reports the progress stream dropping or coming back.
+   */
   constructor(container, id, onChanged, onConnection) {
     this.container = container;
     this.id = id;
@@ -28,6 +31,7 @@ export class JobView {
     this.latest = null;       // the last progress record
     this.filesKey = '';       // the file list last drawn, to redraw the outputs only when it changes
     this.freeSummary = null;
+    this.pendingSummary = null;  // the summary's box, drawn into once it is in the page
     this.stopStream = null;
 
     this.title = element('h2', { id: 'job-heading', tabindex: '-1' }, 'Job');

@@ -20,28 +20,43 @@ export function followProgress(progressUrl, { onRecord, onEnd, onConnection }) {
   };
   return hasToken()
     ? followWithFetch(progressUrl, deliver, () => lastSeq, onEnd, onConnection)
-    : followWithEventSource(progressUrl, deliver, onEnd, onConnection);
+    : followWithEventSource(progressUrl, deliver, () => lastSeq, onEnd, onConnection);
 }
 
-function followWithEventSource(url, deliver, onEnd, onConnection) {
-  const source = new EventSource(url);
-  source.addEventListener('open', () => onConnection(true));
-  source.addEventListener('progress', (event) => deliver(JSON.parse(event.data)));
-  source.addEventListener('end', (event) => {
-    // The server closes the response after this event; closing first keeps EventSource from reconnecting.
+function followWithEventSource(url, deliver, lastSeq, onEnd, onConnection) {
+  let source = null;
+  let retryTimer = null;
+  let ended = false;
+  const open = () => {
+    // Within one EventSource the browser resumes with Last-Event-ID; a new one resumes with ?after=n.
+    source = new EventSource(lastSeq() >= 0 ? `${url}?after=${lastSeq()}` : url);
+    source.addEventListener('open', () => onConnection(true));
+    source.addEventListener('progress', (event) => deliver(JSON.parse(event.data)));
+    source.addEventListener('end', (event) => {
+      // The server closes the response after this event; closing first keeps EventSource from reconnecting.
+      ended = true;
+      source.close();
+      let status = null;
+      try {
+        status = JSON.parse(event.data).status;
+      } catch {
+        status = null;
+      }
+      onEnd(status);
+    });
+    source.addEventListener('error', () => {
+      if (ended) return;
+      onConnection(false);
+      // An HTTP error answer makes EventSource give up for good; start a new one after a pause.
+      if (source.readyState === EventSource.CLOSED) retryTimer = setTimeout(open, kRetryDelay_ms);
+    });
+  };
+  open();
+  return () => {
+    ended = true;
+    clearTimeout(retryTimer);
     source.close();
-    let status = null;
-    try {
-      status = JSON.parse(event.data).status;
-    } catch {
-      status = null;
-    }
-    onEnd(status);
-  });
-  source.addEventListener('error', () => {
-    if (source.readyState !== EventSource.CLOSED) onConnection(false);
-  });
-  return () => source.close();
+  };
 }
 
 function followWithFetch(url, deliver, lastSeq, onEnd, onConnection) {
