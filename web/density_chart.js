@@ -42,7 +42,10 @@ export class DensityChart {
       scales: { x: { time: false }, y: { range: (u, min, max) => paddedRange(min, max) } },
       axes: [
         { label: 'simulated time (s)', labelSize: 20, size: 36, stroke: '#475569', grid: { stroke: '#e2e8f0' } },
-        { label: 'packing density', labelSize: 20, size: 60, stroke: '#475569', grid: { stroke: '#e2e8f0' } },
+        { label: 'packing density', labelSize: 20, size: 60, stroke: '#475569', grid: { stroke: '#e2e8f0' },
+          incrs: [0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2],
+          // As many decimals as the tick step has, so neighbouring labels never round to the same text.
+          values: (u, ticks, axis, space, step) => ticks.map((v) => v.toFixed(Math.max(1, -Math.floor(Math.log10(step))))) },
       ],
       series: [
         {},
