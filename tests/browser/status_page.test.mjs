@@ -227,6 +227,15 @@ async function main() {
   check(true, 'the job list is back after reconnecting');
 }
 
+// Killed from outside (CTest's timeout, Ctrl-C): take the server down too, it would outlive the test.
+for (const signal of ['SIGTERM', 'SIGINT']) {
+  process.on(signal, () => {
+    if (server && server.exitCode === null) server.kill('SIGKILL');
+    fs.rmSync(scratch, { recursive: true, force: true });
+    process.exit(1);
+  });
+}
+
 try {
   await main();
   console.log(`${passed} passed, 0 failed`);
