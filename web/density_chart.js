@@ -6,6 +6,7 @@ import { element } from './dom.js';
 import { kPhases } from './phase_colors.js';
 
 const kHeight_px = 260;
+const kLooseColor = '#64748b';
 
 export class DensityChart {
   /** Draws into `container` (emptied first); `label` names the chart for screen readers. */
@@ -15,6 +16,7 @@ export class DensityChart {
     this.densities = [];
     this.spans = [];  // [{ phase, start, end }] in simulated seconds, in order
     this.redrawPending = false;
+    this.looseDensity = null;
 
     const plotHolder = element('div', { className: 'chart-plot', role: 'img', 'aria-label': label });
     this.legend = element('ul', { className: 'phase-legend', 'aria-label': 'Phases' });
@@ -51,7 +53,7 @@ export class DensityChart {
         {},
         { label: 'density', stroke: '#1d4ed8', width: 2, spanGaps: false, points: { show: false } },
       ],
-      hooks: { drawClear: [(u) => this.shadePhases(u)] },
+      hooks: { drawClear: [(u) => this.shadePhases(u)], draw: [(u) => this.drawLooseDensity(u)] },
     };
   }
 
@@ -73,6 +75,31 @@ export class DensityChart {
     }
   }
 
+  /** The density at the end of the pour, drawn as a dashed line to rise from; null hides it. */
+  setLooseDensity(value) {
+    const next = Number.isFinite(value) ? value : null;
+    if (next === this.looseDensity) return;
+    this.looseDensity = next;
+    this.plot.redraw(false);
+    this.updateLegend();
+  }
+
+  drawLooseDensity(u) {
+    if (this.looseDensity === null) return;
+    const y = u.valToPos(this.looseDensity, 'y', true);
+    if (!(y >= u.bbox.top && y <= u.bbox.top + u.bbox.height)) return;
+    const { ctx } = u;
+    ctx.save();
+    ctx.strokeStyle = kLooseColor;
+    ctx.lineWidth = 1.5 * devicePixelRatio;
+    ctx.setLineDash([6 * devicePixelRatio, 4 * devicePixelRatio]);
+    ctx.beginPath();
+    ctx.moveTo(u.bbox.left, y);
+    ctx.lineTo(u.bbox.left + u.bbox.width, y);
+    ctx.stroke();
+    ctx.restore();
+  }
+
   redraw() {
     this.redrawPending = false;
     this.plot.setData([this.times, this.densities]);
@@ -82,10 +109,12 @@ export class DensityChart {
 
   updateLegend() {
     const seen = [...new Set(this.spans.map((span) => span.phase))];
-    if (this.legend.childElementCount === seen.length) return;
-    this.legend.replaceChildren(...seen.map((phase) => element('li', {},
-      element('span', { className: 'swatch', style: `background:${kPhases[phase].solid}` }),
-      kPhases[phase].label)));
+    const entries = seen.length + (this.looseDensity === null ? 0 : 1);
+    if (this.legend.childElementCount === entries) return;
+    const items = seen.map((phase) => element('li', {},
+      element('span', { className: 'swatch', style: `background:${kPhases[phase].solid}` }), kPhases[phase].label));
+    if (this.looseDensity !== null) items.push(element('li', {}, element('span', { className: 'dash' }), 'Loose density'));
+    this.legend.replaceChildren(...items);
   }
 
   shadePhases(u) {

@@ -67,6 +67,8 @@ export class JobView {
 
   /** Takes the job object from the server's latest answer. */
   update(job) {
+    // An answer sent before the job ended may arrive after one sent after: an ended job stays ended.
+    if (this.job && !isActive(this.job.status) && isActive(job.status)) return;
     this.job = job;
     this.title.textContent = job.name || 'Job';
     this.badge.replaceChildren(statusBadge(job.status));
@@ -75,6 +77,7 @@ export class JobView {
     else if (job.status === 'cancelled') this.message.textContent = 'The job was cancelled.';
     else if (job.status === 'queued') this.message.textContent = 'Waiting for a free worker.';
     else this.message.textContent = '';
+    this.chart.setLooseDensity(job.loose_density);
     this.renderStats();
     this.renderOutputs();
   }
