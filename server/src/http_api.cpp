@@ -28,6 +28,8 @@ constexpr const char* kJsonType = "application/json; charset=utf-8";
 constexpr std::size_t kInMemoryFileLimit = 1 << 20;
 // How long a progress stream waits for a record before it looks whether its watcher is still there.
 constexpr auto kStreamPoll = std::chrono::milliseconds(1000);
+// Longest silence on an SSE stream before a comment line is sent.
+constexpr auto kHeartbeat = std::chrono::seconds(15);
 // Threads serving connections: each open progress stream holds one.
 constexpr std::size_t kConnectionThreads = 64;
 
@@ -276,11 +278,13 @@ void HttpApi::install(httplib::Server& server) {
       struct Watch {
         std::shared_ptr<ProgressChannel> channel;
         long next;
+        std::chrono::steady_clock::time_point last_write;
       };
-      auto watch = std::make_shared<Watch>(Watch{std::move(channel), next});
+      auto watch = std::make_shared<Watch>(Watch{std::move(channel), next, std::chrono::steady_clock::now()});
       res.status = 200;
       res.set_chunked_content_provider(type, [watch, sse](std::size_t, httplib::DataSink& sink) {
         const auto batch = watch->channel->waitFrom(static_cast<std::size_t>(watch->next), kStreamPoll);
+        const auto now = std::chrono::steady_clock::now();
         std::string out;
         for (const auto& record : batch.records) out += frame(record, watch->next++, sse);
         if (batch.closed) {
@@ -289,8 +293,18 @@ void HttpApi::install(httplib::Server& server) {
           sink.done();
           return true;
         }
-        if (!out.empty()) return sink.write(out.data(), out.size());
-        return sink.is_writable();  // nothing new: end here if the watcher has gone
+        if (!out.empty()) {
+          watch->last_write = now;
+          return sink.write(out.data(), out.size());
+        }
+        // Nothing new. An SSE comment now and then finds a watcher that has gone (the write fails) while a
+        // job waits in the queue, and keeps proxies from timing the stream out; NDJSON has no comments.
+        if (sse && now - watch->last_write >= kHeartbeat) {
+          watch->last_write = now;
+          static constexpr char kComment[] = ": waiting\n\n";
+          return sink.write(kComment, sizeof kComment - 1);
+        }
+        return sink.is_writable();
       });
       return;
     }
