@@ -32,6 +32,7 @@ export class JobView {
     this.filesKey = '';       // the file list last drawn, to redraw the outputs only when it changes
     this.freeSummary = null;
     this.pendingSummary = null;  // the summary's box, drawn into once it is in the page
+    this.statsPending = false;   // a redraw of the numbers is waiting for the next frame
     this.stopStream = null;
 
     this.title = element('h2', { id: 'job-heading', tabindex: '-1' }, 'Job');
@@ -58,7 +59,14 @@ export class JobView {
       onRecord: (record) => {
         this.latest = record;
         this.chart.add(record);
-        this.renderStats();
+        // A resumed stream delivers thousands of records at once; the numbers are redrawn once a frame.
+        if (!this.statsPending) {
+          this.statsPending = true;
+          requestAnimationFrame(() => {
+            this.statsPending = false;
+            this.renderStats();
+          });
+        }
       },
       onEnd: () => this.onChanged(),
       onConnection,
