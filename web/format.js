@@ -12,11 +12,6 @@ export function formatNumber(value, digits = 3) {
   return Number(value.toPrecision(digits)).toString();
 }
 
-/** A fraction 0..1 as a whole percentage. */
-export function formatPercent(fraction) {
-  return Number.isFinite(fraction) ? `${Math.round(fraction * 100)} %` : '–';
-}
-
 /** A file size in B, kB, MB or GB (powers of 1000, as file managers show them). */
 export function formatBytes(bytes) {
   if (!Number.isFinite(bytes)) return '–';
