@@ -17,10 +17,12 @@ export class DensityChart {
     this.spans = [];  // [{ phase, start, end }] in simulated seconds, in order
     this.redrawPending = false;
     this.looseDensity = null;
+    this.zoomed = false;  // the user has zoomed in: new points must not reset the time axis
 
     const plotHolder = element('div', { className: 'chart-plot', role: 'img', 'aria-label': label });
     this.legend = element('ul', { className: 'phase-legend', 'aria-label': 'Phases' });
-    container.replaceChildren(plotHolder, this.legend);
+    const hint = element('p', { className: 'hint' }, 'Drag across the chart to zoom in on a stretch of time; double-click to see it all.');
+    container.replaceChildren(plotHolder, this.legend, hint);
     container.dataset.points = '0';
 
     this.plot = new uPlot(this.options(plotHolder.clientWidth || 600), [this.times, this.densities], plotHolder);
@@ -40,7 +42,8 @@ export class DensityChart {
       width,
       height: this.height(),
       legend: { show: false },
-      cursor: { drag: { x: false, y: false }, points: { size: 6 } },
+      // Dragging across the plot zooms in on that stretch of time (y follows); a double click shows all.
+      cursor: { y: false, drag: { x: true, y: false, setScale: true }, points: { size: 6 } },
       scales: { x: { time: false }, y: { range: (u, min, max) => paddedRange(min, max) } },
       axes: [
         { label: 'simulated time (s)', labelSize: 20, size: 36, stroke: '#475569', grid: { stroke: '#e2e8f0' } },
@@ -53,7 +56,12 @@ export class DensityChart {
         {},
         { label: 'density', stroke: '#1d4ed8', width: 2, spanGaps: false, points: { show: false } },
       ],
-      hooks: { drawClear: [(u) => this.shadePhases(u)], draw: [(u) => this.drawLooseDensity(u)] },
+      hooks: {
+        drawClear: [(u) => this.shadePhases(u)],
+        draw: [(u) => this.drawLooseDensity(u)],
+        setSelect: [(u) => { if (u.select.width > 0) this.zoomed = true; }],
+        ready: [(u) => u.over.addEventListener('dblclick', () => { this.zoomed = false; })],
+      },
     };
   }
 
@@ -102,7 +110,7 @@ export class DensityChart {
 
   redraw() {
     this.redrawPending = false;
-    this.plot.setData([this.times, this.densities]);
+    this.plot.setData([this.times, this.densities], !this.zoomed);  // new points keep a zoom in place
     this.container.dataset.points = String(this.times.length);
     this.updateLegend();
   }
