@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "cubepack/analysis/container_frame.hpp"
 
@@ -21,8 +22,9 @@ RadialDistribution radialDistribution(const Snapshot& snapshot, const SamplingRe
   result.bin_width = dr;
   result.r.resize(bins);
   for (int k = 0; k < bins; ++k) result.r[k] = (k + 0.5) * dr;
-  result.g.assign(bins, 0);
-  result.g_error.assign(bins, 0);
+  // g is undefined, not zero, until a reference exists: NaN (null in summary.json) for a region too small.
+  result.g.assign(bins, std::numeric_limits<double>::quiet_NaN());
+  result.g_error.assign(bins, std::numeric_limits<double>::quiet_NaN());
   result.counts.assign(bins, 0);
   if (region.empty() || !(r_max > 0)) return result;
 

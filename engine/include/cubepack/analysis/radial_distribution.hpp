@@ -15,7 +15,7 @@ struct RdfSettings {
 
 struct RadialDistribution {
   std::vector<double> r;        ///< shell mid radii (m)
-  std::vector<double> g;        ///< g(r) (-)
+  std::vector<double> g;        ///< g(r) (-); NaN in every shell when there is no reference body
   std::vector<double> g_error;  ///< pair-count error of each shell (-); excludes the fluctuation common to all shells
                                 ///< from the density about the references (~1/sqrt(reference_bodies) relative)
   std::vector<long> counts;     ///< reference-neighbour pairs in each shell (-)
