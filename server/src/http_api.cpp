@@ -128,7 +128,9 @@ void HttpApi::install(httplib::Server& server) {
   server.set_write_timeout(5, 0);
 
   server.set_pre_routing_handler([this](const Request& req, Response& res) {
-    if (!settings_.token || req.path.rfind("/api", 0) != 0 || req.path == "/api/health")
+    // The API is /api and what lies under /api/; a page file such as /api_client.js is not.
+    const bool api = req.path == "/api" || req.path.rfind("/api/", 0) == 0;
+    if (!settings_.token || !api || req.path == "/api/health")
       return httplib::Server::HandlerResponse::Unhandled;
     const std::string header = req.get_header_value("Authorization");
     constexpr std::string_view kBearer = "Bearer ";
