@@ -149,7 +149,7 @@ TEST_F(ServerApi, SmallJobStreamsItsSeriesAndServesItsFiles) {
   auto job_json = c.Get("/api/jobs/" + id + "/files/job.json");
   ASSERT_TRUE(job_json);
   EXPECT_EQ(json::parse(job_json->body)["name"], "small");
-  auto missing = c.Get("/api/jobs/" + id + "/files/packing_0001.vtu");
+  auto missing = c.Get("/api/jobs/" + id + "/files/packing_9999.vtu");  // an allowed name no job of this size writes
   ASSERT_TRUE(missing);
   EXPECT_EQ(missing->status, 404);
 
