@@ -214,7 +214,8 @@ TEST_F(ServerApi, LiveSseStreamResumesAfterLastEventId) {
   EXPECT_EQ(std::stol(last_id) + 1 + static_cast<long>(events.size()) - 1, static_cast<long>(rows.size()) - 1);
 }
 
-TEST_F(ServerApi, ManyWatchersEachGetEveryRecord) {
+// A minute under the sanitizers; the hub's fan-out is also tested on its own in test_server_parts.
+TEST_F(ServerApi, ManyWatchersEachGetEveryRecordSlow) {
   ServerProcess server(data_);
   ASSERT_TRUE(server.listening());
   auto c = server.client();
