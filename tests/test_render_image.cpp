@@ -205,3 +205,22 @@ TEST(RenderImage, RejectsAnImpossibleSize) {
   settings.width = 0;
   EXPECT_THROW((void)packingPng(constructed::randomLattice(1, 1, 1), frame(), settings), std::invalid_argument);
 }
+
+TEST(RenderImage, OtherShapesAreDrawnAsTheirElementSpheres) {
+  // Dumbbells: two spheres of radius 3 mm, 4 mm apart; no box to draw, so everything seen is a sphere glyph.
+  ShapeSpec dumbbell;
+  dumbbell.type = ShapeSpec::Type::Spheres;
+  dumbbell.centres = {Vec3(-0.002, 0, 0), Vec3(0.002, 0, 0)};
+  dumbbell.radii = {0.003, 0.003};
+  Snapshot s = constructed::randomLattice(5, 5, 2);
+  s.shapes = {makeTemplate(dumbbell, 2500, MassModel::Union, 64)};
+  PackingImageSettings settings;
+  settings.width = 640;
+  settings.height = 480;
+  const RgbImage image = decodePng(kept("spheres.png", packingPng(s, frame(), settings)));
+  long content = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width * 3 / 4; ++x) content += !isBackground(image.at(x, y));
+  EXPECT_GT(content, 0.1 * image.width * image.height);
+  EXPECT_GT(distinctColours(image), 1000);
+}

@@ -3,7 +3,12 @@
 #include <vtkActor.h>
 #include <vtkCamera.h>
 #include <vtkCellData.h>
+#include <vtkDoubleArray.h>
 #include <vtkDataSetSurfaceFilter.h>
+#include <vtkGlyph3DMapper.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkSphereSource.h>
 #include <vtkLight.h>
 #include <vtkLightKit.h>
 #include <vtkNew.h>
@@ -52,6 +57,42 @@ std::string titleOf(const PackingFrame& frame) {
 
 /// The centre of the bed in the cut: the mid-plane y of the container, moved with it.
 double cutPlaneY(const Snapshot& snapshot) { return snapshot.container_offset.y(); }
+
+/// The element spheres of the bodies that are not boxes (poly-vertex cells), as points with their radius and
+/// their body's cell arrays, for drawing as spheres; nothing when every body is a box.
+vtkSmartPointer<vtkPolyData> elementSpheres(vtkUnstructuredGrid& grid) {
+  vtkDataArray* radius = grid.GetPointData()->GetArray(arrays::kRadius);
+  vtkCellData* cells = grid.GetCellData();
+  auto spheres = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> points;
+  spheres->GetPointData()->CopyAllocate(nullptr);
+  vtkNew<vtkDoubleArray> radii;
+  radii->SetName(arrays::kRadius);
+  std::vector<vtkSmartPointer<vtkDataArray>> copies;
+  for (int a = 0; a < cells->GetNumberOfArrays(); ++a) {
+    vtkSmartPointer<vtkDataArray> copy;
+    copy.TakeReference(cells->GetArray(a)->NewInstance());
+    copy->SetName(cells->GetArray(a)->GetName());
+    copy->SetNumberOfComponents(cells->GetArray(a)->GetNumberOfComponents());
+    copies.push_back(copy);
+  }
+  for (vtkIdType c = 0; c < grid.GetNumberOfCells(); ++c) {
+    if (grid.GetCellType(c) != VTK_POLY_VERTEX) continue;
+    const vtkIdType* ids = nullptr;
+    vtkIdType count = 0;
+    grid.GetCellPoints(c, count, ids);
+    for (vtkIdType k = 0; k < count; ++k) {
+      points->InsertNextPoint(grid.GetPoint(ids[k]));
+      radii->InsertNextValue(radius->GetTuple1(ids[k]));
+      for (int a = 0; a < cells->GetNumberOfArrays(); ++a) copies[a]->InsertNextTuple(c, cells->GetArray(a));
+    }
+  }
+  if (points->GetNumberOfPoints() == 0) return nullptr;
+  spheres->SetPoints(points);
+  spheres->GetPointData()->AddArray(radii);
+  for (auto& copy : copies) spheres->GetPointData()->AddArray(copy);
+  return spheres;
+}
 
 }  // namespace
 
@@ -130,6 +171,32 @@ std::vector<std::uint8_t> packingPng(const Snapshot& snapshot, const PackingFram
     p->SetEdgeColor(0.12, 0.12, 0.12);
     p->SetLineWidth(std::max(1.0, width / 1280.0));
     renderer->AddActor(bodies);
+
+    // Bodies of other shapes: their element spheres, coloured as their body.
+    if (vtkSmartPointer<vtkPolyData> spheres = elementSpheres(*shown)) {
+      vtkNew<vtkSphereSource> ball;
+      ball->SetRadius(1.0);
+      ball->SetThetaResolution(16);
+      ball->SetPhiResolution(12);
+      vtkNew<vtkGlyph3DMapper> glyphs;
+      glyphs->SetInputData(spheres);
+      glyphs->SetSourceConnection(ball->GetOutputPort());
+      glyphs->SetScaleArray(arrays::kRadius);
+      glyphs->SetScaleModeToScaleByMagnitude();
+      glyphs->SetScalarModeToUsePointFieldData();
+      if (settings.color_by == ImageColoring::Orientation) {
+        glyphs->SelectColorArray(arrays::kOrientationColor);
+        glyphs->SetColorModeToDirectScalars();
+      } else {
+        glyphs->SelectColorArray(arrays::kCoordination);
+        glyphs->SetLookupTable(cn_colors);
+        glyphs->UseLookupTableScalarRangeOn();
+      }
+      vtkNew<vtkActor> balls;
+      balls->SetMapper(glyphs);
+      balls->GetProperty()->SetSpecular(0.2);
+      renderer->AddActor(balls);
+    }
 
     addContainer(*renderer, c, snapshot.container_offset, wall_height, !settings.hide_walls);
 
