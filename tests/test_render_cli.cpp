@@ -82,7 +82,9 @@ TEST_F(RenderCli, JobWritesSnapshotsAndPicturesAndRenderDrawsItsResult) {
     std::snprintf(name, sizeof name, "packing_%04zu.vtu", i);
     EXPECT_EQ(files[i], name);
     EXPECT_TRUE(fs::is_regular_file(run / files[i])) << files[i];
-    if (i > 0) EXPECT_GT(times[i], times[i - 1]);
+    if (i > 0) {
+      EXPECT_GT(times[i], times[i - 1]);
+    }
     fs::path png = run / files[i];
     png.replace_extension(".png");
     EXPECT_EQ(cubepack::render::decodePng(readBytes(png)).width, 400) << png;
