@@ -23,6 +23,11 @@ const kFieldGroups = [
     { path: 'particle.side', label: 'Cube side', unit: 'm', kind: 'number', value: 0.01 },
     { path: 'particle.spheres_per_edge', label: 'Spheres per edge', kind: 'integer', value: 4 },
   ] },
+  { legend: 'Friction', fields: [
+    // The default job's friction: the one at which the pour gives the paper's random loose packing (README).
+    { path: 'material.sliding_friction', label: 'Sliding friction μ_s, cubes', unit: '–', kind: 'number', value: 1.0 },
+    { path: 'wall_material.sliding_friction', label: 'Sliding friction μ_s, walls', unit: '–', kind: 'number', value: 1.0 },
+  ] },
   { legend: 'Container', fields: [
     { path: 'container.type', label: 'Type', kind: 'select', value: 'box',
       options: [['box', 'Box'], ['cylinder', 'Cylinder']] },
