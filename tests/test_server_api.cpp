@@ -146,6 +146,23 @@ TEST_F(ServerApi, SmallJobStreamsItsSeriesAndServesItsFiles) {
   ASSERT_TRUE(outside);
   EXPECT_EQ(outside->status, 416);
 
+  // The renderer's outputs: the picture as a PNG, the final packing as VTK XML for ParaView.
+  auto png = c.Get("/api/jobs/" + id + "/files/packing.png");
+  ASSERT_TRUE(png);
+  EXPECT_EQ(png->status, 200);
+  EXPECT_EQ(png->get_header_value("Content-Type"), "image/png");
+  ASSERT_GT(png->body.size(), 8u);
+  EXPECT_EQ(png->body.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  for (const char* name : {"packing.vtu", "packing_0000.vtu"}) {
+    auto vtu = c.Get("/api/jobs/" + id + "/files/" + name);
+    ASSERT_TRUE(vtu) << name;
+    EXPECT_EQ(vtu->status, 200) << name;
+    EXPECT_NE(vtu->body.find("<VTKFile type=\"UnstructuredGrid\""), std::string::npos) << name;
+  }
+  auto pvd = c.Get("/api/jobs/" + id + "/files/packing.pvd");
+  ASSERT_TRUE(pvd);
+  EXPECT_NE(pvd->body.find("packing_0000.vtu"), std::string::npos);
+
   auto job_json = c.Get("/api/jobs/" + id + "/files/job.json");
   ASSERT_TRUE(job_json);
   EXPECT_EQ(json::parse(job_json->body)["name"], "small");
