@@ -5,9 +5,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "cubepack/io/checkpoint_file.hpp"
 
 namespace cli_support {
 
@@ -61,6 +64,16 @@ inline Outcome runIn(const fs::path& dir, const fs::path& binary, const std::str
   o.out = readText(dir / "stdout");
   o.err = readText(dir / "stderr");
   return o;
+}
+
+/// The phase of the checkpoint in `folder`, or nothing while there is none (or it cannot be read yet).
+inline std::optional<cubepack::Phase> checkpointPhase(const fs::path& folder) {
+  if (!fs::exists(folder / "checkpoint.h5")) return std::nullopt;
+  try {
+    return cubepack::readCheckpoint(folder / "checkpoint.h5").protocol.phase;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
 }
 
 }  // namespace cli_support

@@ -121,15 +121,6 @@ json smallJob() {
           {"output", {{"checkpoint_every", 0.2}}}};
 }
 
-/// The phase of the checkpoint in `folder`, or nothing while there is none (or it cannot be read).
-std::optional<cubepack::Phase> checkpointPhase(const fs::path& folder) {
-  if (!fs::exists(folder / "checkpoint.h5")) return std::nullopt;
-  try {
-    return cubepack::readCheckpoint(folder / "checkpoint.h5").protocol.phase;
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
 
 /// summary.json without what depends on the wall clock.
 json withoutTimings(json summary) {
@@ -150,7 +141,7 @@ TEST_F(Resume, KilledJobResumedFromItsCheckpointEndsBitForBitSlow) {
   ASSERT_GT(pid, 0);
   bool exited = false;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(5);
-  while (checkpointPhase(b) != cubepack::Phase::Vibrate) {
+  while (cli_support::checkpointPhase(b) != cubepack::Phase::Vibrate) {
     int status = 0;
     if (waitpid(pid, &status, WNOHANG) == pid) {
       exited = true;
@@ -165,7 +156,7 @@ TEST_F(Resume, KilledJobResumedFromItsCheckpointEndsBitForBitSlow) {
   EXPECT_EQ(killed.code, -1);
   ASSERT_FALSE(fs::exists(b / "result.h5")) << "the run finished before it was killed";
   ASSERT_FALSE(fs::exists(b / "summary.json"));
-  const auto phase = checkpointPhase(b);
+  const auto phase = cli_support::checkpointPhase(b);
   ASSERT_TRUE(phase.has_value());
   EXPECT_EQ(*phase, cubepack::Phase::Vibrate);
 

@@ -20,15 +20,6 @@ class ServerDurability : public ::testing::Test {
   fs::path data_;
 };
 
-/// The phase of the job folder's checkpoint, or nothing while there is none readable.
-std::optional<cubepack::Phase> checkpointPhase(const fs::path& folder) {
-  if (!fs::exists(folder / "checkpoint.h5")) return std::nullopt;
-  try {
-    return cubepack::readCheckpoint(folder / "checkpoint.h5").protocol.phase;
-  } catch (const std::exception&) {
-    return std::nullopt;
-  }
-}
 
 template <class T>
 std::size_t bitDifferences(const std::vector<T>& a, const std::vector<T>& b) {
@@ -67,9 +58,9 @@ TEST_F(ServerDurability, KilledServerLosesNoJobAndTheResumedJobEndsAsAnUninterru
     ASSERT_FALSE(queued.empty());
     const fs::path folder = data_ / "jobs" / running;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(3);
-    while (checkpointPhase(folder) != cubepack::Phase::Vibrate && std::chrono::steady_clock::now() < deadline)
+    while (cli_support::checkpointPhase(folder) != cubepack::Phase::Vibrate && std::chrono::steady_clock::now() < deadline)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    ASSERT_EQ(checkpointPhase(folder), cubepack::Phase::Vibrate);
+    ASSERT_EQ(cli_support::checkpointPhase(folder), cubepack::Phase::Vibrate);
     ASSERT_FALSE(fs::exists(folder / "result.h5")) << "the job finished before the server could be killed";
     EXPECT_EQ(server.stop(SIGKILL), -1);
   }
