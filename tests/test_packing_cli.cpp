@@ -175,7 +175,9 @@ TEST_F(PackingCli, BadPackingInputsExit2NamingTheField) {
   }
 }
 
-TEST_F(PackingCli, TinyRunWritesEveryOutputAndAnalyzeAgrees) {
+// A minute and more under the sanitizers, where the server's
+// tests run whole jobs through the same runner: Release only.
+TEST_F(PackingCli, TinyRunWritesEveryOutputAndAnalyzeAgreesSlow) {
   // 120 cubes in a 6a x 6a box: a bed about 5a deep, so the sampling region (2a from the walls and floor, 2a
   // below the top) holds cubes.
   json job = smallJob(120, 5);

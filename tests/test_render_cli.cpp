@@ -55,7 +55,8 @@ class RenderCli : public testing::Test {
 };
 
 // One job serves both checks: it takes seconds.
-TEST_F(RenderCli, JobWritesSnapshotsAndPicturesAndRenderDrawsItsResult) {
+// A minute under the sanitizers; the picture and VTU code it drives is tested there on its own: Release only.
+TEST_F(RenderCli, JobWritesSnapshotsAndPicturesAndRenderDrawsItsResultSlow) {
   std::ofstream(dir_ / "tiny.json") << tinyJob().dump(2);
   const Outcome job_run = cubepack("run tiny.json --out run");
   ASSERT_EQ(job_run.code, 0) << job_run.err;
