@@ -57,7 +57,7 @@ int runPackingCommand(const JobConfig& config, const RunOptions& options, std::o
   PackingRunOptions run;
   run.out = folder;
   run.resume = options.resume;
-  run.checkpoint_every = config.packing.output.checkpoint_every;
+  run.output = config.packing.output;
   run.on_progress = [&](const ProgressRecord& r, bool) {
     if (r.phase == Phase::Vibrate && last == Phase::Pour) {
       vibration_start = r.time;

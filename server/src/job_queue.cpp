@@ -170,7 +170,7 @@ void JobQueue::runOne(const std::string& id) {
     PackingRunOptions run;
     run.out = folder;
     run.resume = resume;
-    run.checkpoint_every = config.packing.output.checkpoint_every;
+    run.output = config.packing.output;
     run.on_progress = [&](const ProgressRecord& r, bool) {
       tracker.add(r);
       channel->publish(seq, progressRecordJson(r, seq).dump());

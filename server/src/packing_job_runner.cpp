@@ -51,10 +51,7 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
   double wall_before = 0;  // wall time of earlier sessions of a resumed job (s)
   std::optional<analysis::PackingAnalysis> loose;
   const analysis::AnalysisSettings settings = jobAnalysisSettings(packing.job());
-  // The output settings from the filled-in job, so every caller's job gets the snapshots and pictures it asks for.
-  const JobParse parsed = parseJobConfig(job_document);
-  PackingSnapshots snapshots(options.out, document.value("name", "job"),
-                             parsed.ok() ? parsed.config.packing.output : OutputConfig{},
+  PackingSnapshots snapshots(options.out, document.value("name", "job"), options.output,
                              packing.job().vibration.frequency);
 
   if (options.resume) {
@@ -122,8 +119,8 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
     }
     if (snapshots.due(previous, record, packing.protocolState().vibration_start))
       snapshots.write(packing.snapshot(), record);
-    if (options.checkpoint_every > 0 &&
-        std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= options.checkpoint_every) {
+    const double every = options.output.checkpoint_every;
+    if (every > 0 && std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= every) {
       checkpoint();
       last_checkpoint = Clock::now();
     }

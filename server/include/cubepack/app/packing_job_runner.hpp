@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cubepack/analysis/packing_analysis.hpp"
+#include "cubepack/io/job_config.hpp"
 #include "cubepack/vibrated_packing.hpp"
 
 namespace cubepack {
@@ -17,7 +18,8 @@ namespace cubepack {
 struct PackingRunOptions {
   std::filesystem::path out;          ///< the job's folder
   bool resume = false;                ///< continue from out/checkpoint.h5
-  double checkpoint_every = 120;      ///< wall time between checkpoints (s); <= 0: none but the last
+  OutputConfig output;                ///< the job's output section: checkpoints (checkpoint_every <= 0: none
+                                      ///< but the last), snapshots and pictures
   /// Called with every progress record, in order (also those re-read on resume, with `replayed` true).
   std::function<void(const ProgressRecord& record, bool replayed)> on_progress;
   /// Asked between records; when true the runner writes a checkpoint and returns unfinished.
