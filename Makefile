@@ -9,19 +9,23 @@ JOBS ?= $(shell nproc)
 # Tests whose name contains this are skipped in the sanitizer build (too slow there).
 ASAN_EXCLUDE ?= Slow
 
-.PHONY: all setup build run test test-asan bench clean
+.PHONY: all setup configure build run test test-asan bench clean
 
 all: build
 
 setup:
 	./scripts/setup.sh
 
-build: setup
+configure: setup
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+
+build: configure
 	cmake --build $(BUILD_DIR) -j$(JOBS)
 
-run: build
-	./$(BUILD_DIR)/server/cubepack run examples/default.json --out runs/default
+# The main job needs only the executable, not the test suite.
+run: configure
+	cmake --build $(BUILD_DIR) -j$(JOBS) --target cubepack
+	./$(BUILD_DIR)/cli/cubepack run examples/default.json --out runs/default
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j2

@@ -13,7 +13,7 @@
 #   THREADS   threads per job [from the template: 1; 0 for all cores]
 #   TEMPLATE  the job every run starts from [examples/sweep-gamma.json]
 #   OUT       the sweep's folder [runs/sweep-gamma]; Gamma g goes to OUT/gamma-g/
-#   CUBEPACK  the executable [build/server/cubepack]
+#   CUBEPACK  the executable [build/cli/cubepack]
 #
 # A job already finished (its summary.json exists) is not run again; one that was stopped (a checkpoint.h5
 # but no summary.json) is resumed. Writes OUT/sweep-gamma.txt (a table for people) and OUT/sweep-gamma.csv
@@ -27,7 +27,7 @@ GAMMAS="${GAMMAS:-1 1.5 2 3 4 5}"
 FREQUENCY="${FREQUENCY:-50}"
 TEMPLATE="${TEMPLATE:-$here/sweep-gamma.json}"
 OUT="${OUT:-runs/sweep-gamma}"
-CUBEPACK="${CUBEPACK:-$root/build/server/cubepack}"
+CUBEPACK="${CUBEPACK:-$root/build/cli/cubepack}"
 PYTHON=/usr/bin/python3
 
 if [[ ! -x "$CUBEPACK" ]]; then

@@ -1,6 +1,5 @@
-# Job files and result files: config parsing (nlohmann-json), trajectory.csv.
+# Result files: result.h5 and checkpoint.h5 (HDF5), series.csv, summary.json, trajectory.csv.
 add_library(cubepack_io
-  src/job_config.cpp
   src/trajectory_writer.cpp
   src/h5_io.cpp
   src/checkpoint_file.cpp
@@ -9,8 +8,8 @@ add_library(cubepack_io
   src/summary_json.cpp
 )
 target_include_directories(cubepack_io PUBLIC include PRIVATE src)
-target_link_libraries(cubepack_io PUBLIC cubepack_engine nlohmann_json::nlohmann_json)
 target_compile_definitions(cubepack_io PRIVATE CUBEPACK_VERSION="${PROJECT_VERSION}")
+target_link_libraries(cubepack_io PUBLIC cubepack_engine nlohmann_json::nlohmann_json)
 
 # result.h5 and checkpoint.h5 through HDF5's C++ API. The libraries variable, not the imported target
 # hdf5::hdf5_cpp: that target leaves out the C library H5Cpp.h's code calls, and the project enables no C

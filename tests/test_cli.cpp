@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "cubepack/app/explicit_job_runner.hpp"
+#include "cubepack/jobs/explicit_job_runner.hpp"
 
 #include "cli_support.hpp"
 

@@ -6,7 +6,7 @@
 #include <functional>
 #include <limits>
 
-#include "cubepack/io/job_config.hpp"
+#include "cubepack/jobs/job_config.hpp"
 
 namespace cubepack {
 namespace {

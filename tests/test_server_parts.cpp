@@ -6,10 +6,11 @@
 #include <thread>
 
 #include "cubepack/server/api_routes.hpp"
+#include "cubepack/server/content_type.hpp"
 #include "cubepack/server/job_id.hpp"
 #include "cubepack/server/job_store.hpp"
 #include "cubepack/server/progress_hub.hpp"
-#include "cubepack/server/result_files.hpp"
+#include "cubepack/jobs/result_files.hpp"
 #include "server_support.hpp"
 
 namespace {
@@ -34,19 +35,25 @@ TEST(JobId, IsARandomVersion4Uuid) {
 }
 
 TEST(ResultFiles, OnlyTheKnownNamesWithTheirTypes) {
-  EXPECT_EQ(resultFileType("summary.json"), "application/json; charset=utf-8");
-  EXPECT_EQ(resultFileType("series.csv"), "text/csv; charset=utf-8");
-  EXPECT_EQ(resultFileType("result.h5"), "application/x-hdf5");
-  EXPECT_EQ(resultFileType("packing.png"), "image/png");
-  EXPECT_EQ(resultFileType("density.png"), "image/png");
-  EXPECT_EQ(resultFileType("packing.vtu"), "application/xml");
-  EXPECT_EQ(resultFileType("packing.pvd"), "application/xml");
-  EXPECT_EQ(resultFileType("packing_0042.vtu"), "application/xml");
+  for (const char* name : {"summary.json", "series.csv", "result.h5", "packing.png", "density.png", "packing.vtu",
+                           "packing.pvd", "packing_0042.vtu"})
+    EXPECT_TRUE(cubepack::result_file::isServed(name)) << name;
+  EXPECT_EQ(contentType("summary.json"), "application/json; charset=utf-8");
+  EXPECT_EQ(contentType("series.csv"), "text/csv; charset=utf-8");
+  EXPECT_EQ(contentType("result.h5"), "application/x-hdf5");
+  EXPECT_EQ(contentType("packing.png"), "image/png");
+  EXPECT_EQ(contentType("density.png"), "image/png");
+  EXPECT_EQ(contentType("packing.vtu"), "application/xml");
+  EXPECT_EQ(contentType("packing.pvd"), "application/xml");
+  EXPECT_EQ(contentType("packing_0042.vtu"), "application/xml");
+  EXPECT_EQ(contentType("index.html"), "text/html; charset=utf-8");
+  EXPECT_EQ(contentType("app.js"), "text/javascript; charset=utf-8");
+  EXPECT_EQ(contentType("no-extension"), "application/octet-stream");
   for (const std::string& bad :
        std::vector<std::string>{"", ".", "..", "../job.json", "checkpoint.h5", "loose.h5", "jobs.db", "packing_42.vtu",
                                 "packing_00042.vtu", "packing_abcd.vtu", "packing_0042.png", "job.json/", "JOB.JSON",
                                 std::string("job.json\0.png", 13)})
-    EXPECT_FALSE(resultFileType(bad).has_value()) << bad;
+    EXPECT_FALSE(cubepack::result_file::isServed(bad)) << bad;
 }
 
 TEST(ApiRoutes, MethodsOfAConcretePath) {
@@ -75,7 +82,7 @@ TEST(JobStore, KeepsJobsAcrossReopeningInSubmissionOrder) {
       ids.push_back(job.id);
     }
     store.setStatus(ids[0], JobStatus::Running);
-    JobProgress p;
+    cubepack::JobProgress p;
     p.phase = "vibrate";
     p.fraction = 0.5;
     p.time = 0.25;

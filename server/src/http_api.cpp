@@ -6,13 +6,14 @@
 #include <fstream>
 #include <memory>
 
-#include "cubepack/io/job_config.hpp"
+#include "cubepack/jobs/job_config.hpp"
 #include "cubepack/server/api_routes.hpp"
 #include "cubepack/server/job_id.hpp"
 #include "cubepack/server/job_object_json.hpp"
 #include "cubepack/server/openapi_document.hpp"
 #include "cubepack/server/progress_record_json.hpp"
-#include "cubepack/server/result_files.hpp"
+#include "cubepack/jobs/result_files.hpp"
+#include "cubepack/server/content_type.hpp"
 #include "cubepack/server/utc_time.hpp"
 
 namespace cubepack::server {
@@ -23,7 +24,6 @@ using httplib::Request;
 using httplib::Response;
 using nlohmann::json;
 
-constexpr const char* kJsonType = "application/json; charset=utf-8";
 // Files up to this size are sent from memory; larger ones are streamed from disk.
 constexpr std::size_t kInMemoryFileLimit = 1 << 20;
 // How long a progress stream waits for a record before it looks whether its watcher is still there.
@@ -68,20 +68,6 @@ bool sameSecret(const std::string& a, const std::string& b) {
   return diff == 0;
 }
 
-std::string webType(const std::string& name) {
-  const auto dot = name.rfind('.');
-  const std::string ext = dot == std::string::npos ? "" : name.substr(dot);
-  if (ext == ".html") return "text/html; charset=utf-8";
-  if (ext == ".js" || ext == ".mjs") return "text/javascript; charset=utf-8";
-  if (ext == ".css") return "text/css; charset=utf-8";
-  if (ext == ".json" || ext == ".map") return kJsonType;
-  if (ext == ".svg") return "image/svg+xml";
-  if (ext == ".png") return "image/png";
-  if (ext == ".ico") return "image/x-icon";
-  if (ext == ".txt") return "text/plain; charset=utf-8";
-  return "application/octet-stream";
-}
-
 bool readWholeFile(const std::filesystem::path& path, std::string& out) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return false;
@@ -95,7 +81,7 @@ void sendStaticFile(Response& res, const std::filesystem::path& path) {
   if (!std::filesystem::is_regular_file(path, ec) || !readWholeFile(path, body))
     return sendError(res, 404, "no such file");
   res.status = 200;
-  res.set_content(body, webType(path.filename().string()));
+  res.set_content(body, contentType(path.filename().string()));
 }
 
 /// A non-negative integer from a header or parameter, or nullopt when it is not one.
@@ -311,7 +297,7 @@ void HttpApi::install(httplib::Server& server) {
       return;
     }
     // The job has ended (or never ran): its records are all in series.csv.
-    const auto records = seriesRecordsJson(settings_.jobs_dir / job->id / "series.csv");
+    const auto records = seriesRecordsJson(settings_.jobs_dir / job->id / result_file::kSeries);
     std::string body;
     for (long seq = next; seq < static_cast<long>(records.size()); ++seq) body += frame(records[seq].dump(), seq, sse);
     const auto now = store_.find(job->id);
@@ -329,8 +315,8 @@ void HttpApi::install(httplib::Server& server) {
     const auto job = findJob(req, res);
     if (!job) return;
     const std::string name = req.matches[2];
-    const auto type = resultFileType(name);
-    if (!type) return sendError(res, 404, "no result file is named " + name.substr(0, 64), "name");
+    if (!result_file::isServed(name)) return sendError(res, 404, "no result file is named " + name.substr(0, 64), "name");
+    const std::string type = contentType(name);
     const auto path = settings_.jobs_dir / job->id / name;
     std::error_code ec;
     const auto size = std::filesystem::is_regular_file(path, ec) ? std::filesystem::file_size(path, ec) : 0;
@@ -343,11 +329,11 @@ void HttpApi::install(httplib::Server& server) {
     if (size <= kInMemoryFileLimit) {
       std::string body;
       if (!readWholeFile(path, body)) return sendError(res, 404, "the job has no " + name + " (yet)", "name");
-      res.set_content(body, *type);
+      res.set_content(body, type);
       return;
     }
     auto file = std::make_shared<std::ifstream>(path, std::ios::binary);
-    res.set_content_provider(size, *type, [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+    res.set_content_provider(size, type, [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
       char buffer[64 * 1024];
       file->clear();
       file->seekg(static_cast<std::streamoff>(offset));

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <fstream>
 
-#include "cubepack/server/result_files.hpp"
+#include "cubepack/jobs/result_files.hpp"
 
 namespace cubepack::server {
 
@@ -33,13 +33,13 @@ nlohmann::json jobFilesJson(const std::string& id, const std::filesystem::path& 
     if (ec) return;
     files.push_back({{"name", name}, {"size", size}, {"url", "/api/jobs/" + id + "/files/" + name}});
   };
-  for (const auto& name : resultFileNames()) add(name);
+  const auto& fixed = result_file::servedNames();
+  for (const auto& name : fixed) add(name);
   std::error_code ec;
   std::vector<std::string> snapshots;
   for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {
     const std::string name = entry.path().filename().string();
-    if (resultFileType(name) &&
-        std::find(resultFileNames().begin(), resultFileNames().end(), name) == resultFileNames().end())
+    if (result_file::isServed(name) && std::find(fixed.begin(), fixed.end(), name) == fixed.end())
       snapshots.push_back(name);
   }
   std::sort(snapshots.begin(), snapshots.end());
@@ -53,7 +53,7 @@ nlohmann::json jobObjectJson(const JobRecord& job, const std::filesystem::path& 
   const std::string self = "/api/jobs/" + job.id;
   const auto document = nlohmann::json::parse(job.job_json, nullptr, false);
   nlohmann::json summary = nullptr;
-  if (job.status == JobStatus::Done) summary = readJsonFile(folder / "summary.json");
+  if (job.status == JobStatus::Done) summary = readJsonFile(folder / result_file::kSummary);
   return {{"id", job.id},
           {"name", job.name},
           {"status", statusName(job.status)},

@@ -3,10 +3,11 @@
 #include <algorithm>
 #include <chrono>
 
-#include "cubepack/app/packing_job_runner.hpp"
-#include "cubepack/io/job_config.hpp"
+#include "cubepack/jobs/packing_job_runner.hpp"
+#include "cubepack/jobs/job_config.hpp"
 #include "cubepack/server/progress_record_json.hpp"
-#include "cubepack/server/progress_tracker.hpp"
+#include "cubepack/jobs/progress_tracker.hpp"
+#include "cubepack/jobs/result_files.hpp"
 
 namespace cubepack::server {
 
@@ -37,7 +38,7 @@ Recovery JobQueue::start() {
   std::vector<JobRecord> pending = store_.withStatus(JobStatus::Running);
   for (const JobRecord& job : pending) {
     // Interrupted jobs go first: they were started before any job still waiting.
-    if (std::filesystem::exists(settings_.jobs_dir / job.id / "checkpoint.h5")) recovery.resumed.push_back(job.id);
+    if (std::filesystem::exists(settings_.jobs_dir / job.id / result_file::kCheckpoint)) recovery.resumed.push_back(job.id);
     else recovery.restarted.push_back(job.id);
   }
   for (const JobRecord& job : store_.withStatus(JobStatus::Queued)) {
@@ -156,7 +157,7 @@ void JobQueue::runOne(const std::string& id) {
     config.threads = threadsFor(config.threads);
     const PackingJob job = toPackingJob(config);
     const auto folder = settings_.jobs_dir / id;
-    const bool resume = std::filesystem::exists(folder / "checkpoint.h5");
+    const bool resume = std::filesystem::exists(folder / result_file::kCheckpoint);
 
     store_.setStatus(id, JobStatus::Running);
     log_.write("job", {{"id", id}, {"status", "running"}, {"resume", resume}, {"threads", config.threads}});

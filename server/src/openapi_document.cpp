@@ -1,6 +1,6 @@
 #include "cubepack/server/openapi_document.hpp"
 
-#include "cubepack/io/job_config.hpp"
+#include "cubepack/jobs/job_config.hpp"
 
 namespace cubepack::server {
 

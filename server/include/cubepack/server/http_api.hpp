@@ -8,7 +8,7 @@
 
 #include "cubepack/server/job_queue.hpp"
 #include "cubepack/server/job_store.hpp"
-#include "cubepack/server/job_submission.hpp"
+#include "cubepack/jobs/job_submission.hpp"
 #include "cubepack/server/progress_hub.hpp"
 #include "cubepack/server/server_log.hpp"
 

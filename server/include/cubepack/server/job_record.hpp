@@ -4,6 +4,8 @@
 #include <string>
 #include <string_view>
 
+#include "cubepack/jobs/progress_tracker.hpp"
+
 namespace cubepack::server {
 
 enum class JobStatus { Queued, Running, Done, Failed, Cancelled };
@@ -15,17 +17,6 @@ enum class JobStatus { Queued, Running, Done, Failed, Cancelled };
 [[nodiscard]] inline bool isFinished(JobStatus s) {
   return s == JobStatus::Done || s == JobStatus::Failed || s == JobStatus::Cancelled;
 }
-
-/// Where a running job stands, from its latest progress record.
-struct JobProgress {
-  std::optional<std::string> phase;        ///< "pour", "vibrate", "relax", "done"; empty before the first record
-  double fraction = 0;                     ///< of the protocol's expected simulated time (-), 0..1
-  double time = 0;                         ///< simulated time of the latest record (s)
-  std::optional<double> density;           ///< packing density of the latest record (-)
-  std::optional<double> loose_density;     ///< density at the end of the pour (-)
-  std::optional<double> mean_cn;           ///< mean coordination number of the latest record (-)
-  long records = 0;                        ///< progress records so far (-)
-};
 
 struct JobRecord {
   std::string id;                          ///< random UUID

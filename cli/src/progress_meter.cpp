@@ -1,4 +1,4 @@
-#include "cubepack/app/progress_meter.hpp"
+#include "cubepack/cli/progress_meter.hpp"
 
 #include <unistd.h>
 

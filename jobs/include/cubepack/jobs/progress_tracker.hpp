@@ -1,10 +1,23 @@
 #pragma once
 // Turns a running job's progress records into where it stands (JobProgress): its phase, latest values, the
 // density at the end of the pour, and the fraction done of the protocol's expected simulated time.
-#include "cubepack/server/job_record.hpp"
+#include <optional>
+#include <string>
+
 #include "cubepack/vibrated_packing.hpp"
 
-namespace cubepack::server {
+namespace cubepack {
+
+/// Where a running job stands, from its latest progress record.
+struct JobProgress {
+  std::optional<std::string> phase;        ///< "pour", "vibrate", "relax", "done"; empty before the first record
+  double fraction = 0;                     ///< of the protocol's expected simulated time (-), 0..1
+  double time = 0;                         ///< simulated time of the latest record (s)
+  std::optional<double> density;           ///< packing density of the latest record (-)
+  std::optional<double> loose_density;     ///< density at the end of the pour (-)
+  std::optional<double> mean_cn;           ///< mean coordination number of the latest record (-)
+  long records = 0;                        ///< progress records so far (-)
+};
 
 class ProgressTracker {
  public:
@@ -24,4 +37,4 @@ class ProgressTracker {
   JobProgress progress_;
 };
 
-}  // namespace cubepack::server
+}  // namespace cubepack

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cubepack/analysis/packing_analysis.hpp"
-#include "cubepack/io/job_config.hpp"
+#include "cubepack/jobs/job_config.hpp"
 #include "cubepack/vibrated_packing.hpp"
 
 namespace cubepack {

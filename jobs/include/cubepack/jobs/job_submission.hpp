@@ -8,9 +8,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cubepack/io/job_config.hpp"
+#include "cubepack/jobs/job_config.hpp"
 
-namespace cubepack::server {
+namespace cubepack {
 
 struct SubmissionLimits {
   int max_particles = 20000;           ///< particles of one job (-)
@@ -27,4 +27,4 @@ struct Submission {
 
 [[nodiscard]] Submission checkSubmission(std::string_view body, const SubmissionLimits& limits);
 
-}  // namespace cubepack::server
+}  // namespace cubepack

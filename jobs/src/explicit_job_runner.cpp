@@ -1,4 +1,4 @@
-#include "cubepack/app/explicit_job_runner.hpp"
+#include "cubepack/jobs/explicit_job_runner.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -10,8 +10,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "cubepack/app/progress_meter.hpp"
 #include "cubepack/io/trajectory_writer.hpp"
+#include "cubepack/jobs/result_files.hpp"
 
 namespace cubepack {
 
@@ -128,16 +128,16 @@ JobPreparation prepareExplicitJob(const JobConfig& config) {
   return result;
 }
 
-RunSummary runExplicitJob(PreparedJob& job, const std::filesystem::path& out_dir, ProgressMeter* progress) {
+RunSummary runExplicitJob(PreparedJob& job, const std::filesystem::path& out_dir, const StepProgress& progress) {
   const auto start = std::chrono::steady_clock::now();
   std::filesystem::create_directories(out_dir);
   {
-    const auto path = out_dir / "job.json";
+    const auto path = out_dir / result_file::kJob;
     std::ofstream out(path);
     out << toJsonText(job.config);
     if (!out) throw std::runtime_error("cannot write " + path.string());
   }
-  TrajectoryWriter trajectory(out_dir / "trajectory.csv");
+  TrajectoryWriter trajectory(out_dir / result_file::kTrajectory);
   auto& simulation = job.simulation;
   const long every = job.config.record.every_steps;
   simulation.evaluateForces();  // so that fc of the step-0 record is the contact force at the start
@@ -145,7 +145,7 @@ RunSummary runExplicitJob(PreparedJob& job, const std::filesystem::path& out_dir
   for (long n = 1; n <= job.steps; ++n) {
     simulation.step();
     if (n % every == 0 || n == job.steps) trajectory.write(simulation);
-    if (progress) progress->update(n, simulation.time());
+    if (progress) progress(n, simulation.time());
   }
   trajectory.close();
   RunSummary summary;

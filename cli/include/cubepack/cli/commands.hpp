@@ -4,12 +4,10 @@
 #include <iosfwd>
 #include <optional>
 
-#include "cubepack/app/progress_meter.hpp"
+#include "cubepack/cli/progress_meter.hpp"
+#include "cubepack/jobs/exit_code.hpp"
 
 namespace cubepack {
-
-/// Exit codes of the executable (docs/architecture.md, "The executable").
-enum ExitCode : int { kExitOk = 0, kExitFailure = 1, kExitBadInput = 2 };
 
 struct RunOptions {
   std::filesystem::path job;                ///< the job file

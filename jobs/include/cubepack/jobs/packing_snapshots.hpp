@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "cubepack/analysis/packing_analysis.hpp"
-#include "cubepack/io/job_config.hpp"
+#include "cubepack/jobs/job_config.hpp"
 #include "cubepack/render/pvd_file.hpp"
 #include "cubepack/snapshot.hpp"
 #include "cubepack/vibrated_packing.hpp"

@@ -1,9 +1,9 @@
-#include "cubepack/server/progress_tracker.hpp"
+#include "cubepack/jobs/progress_tracker.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace cubepack::server {
+namespace cubepack {
 
 namespace {
 
@@ -37,4 +37,4 @@ void ProgressTracker::add(const ProgressRecord& r) {
   else progress_.fraction = expected > 0 ? std::clamp(r.time / expected, 0.0, 0.999) : 0;
 }
 
-}  // namespace cubepack::server
+}  // namespace cubepack

@@ -3,10 +3,10 @@
 #include <iostream>
 #include <string>
 
-#include "cubepack/app/commands.hpp"
-#include "cubepack/app/render_command.hpp"
-#include "cubepack/io/job_config.hpp"
-#include "cubepack/server/serve_command.hpp"
+#include "cubepack/cli/commands.hpp"
+#include "cubepack/cli/render_command.hpp"
+#include "cubepack/jobs/job_config.hpp"
+#include "cubepack/cli/serve_subcommand.hpp"
 
 int main(int argc, char** argv) {
   using namespace cubepack;
@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   validate->add_option("job", validate_job, "The job file (JSON)")->required();
 
   server::ServeOptions serve_options;
-  auto* serve = server::addServeSubcommand(app, serve_options);
+  auto* serve = addServeSubcommand(app, serve_options);
   RenderCommandOptions render_options;
   auto* render = app.add_subcommand("render", "Draw the final packing of a result file as a PNG (shaded cubes, "
                                               "colour legend, title)");
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   }
   if (*validate) return validateCommand(validate_job, std::cout, std::cerr);
   if (*analyze) return analyzeCommand(analyze_file, std::cout, std::cerr);
-  if (*serve) return server::serveCommand(serve_options);
+  if (*serve) return server::runServer(serve_options);
   if (*render) return renderCommand(render_options, std::cout, std::cerr);
   return kExitBadInput;
 }

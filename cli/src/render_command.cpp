@@ -1,4 +1,4 @@
-#include "cubepack/app/render_command.hpp"
+#include "cubepack/cli/render_command.hpp"
 
 #include <cmath>
 #include <exception>
@@ -7,10 +7,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cubepack/app/commands.hpp"
+#include "cubepack/cli/commands.hpp"
 #include "cubepack/io/result_file.hpp"
 #include "cubepack/render/packing_image.hpp"
 #include "cubepack/render/png_bytes.hpp"
+#include "cubepack/jobs/result_files.hpp"
 
 namespace cubepack {
 
@@ -55,7 +56,7 @@ int renderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
     }
   }
   try {
-    std::ifstream summary(options.result.parent_path() / "summary.json");
+    std::ifstream summary(options.result.parent_path() / result_file::kSummary);
     if (summary) {
       const nlohmann::json s = nlohmann::json::parse(summary);
       if (s.contains("final_density") && s["final_density"]["solid"].is_number())
@@ -70,7 +71,7 @@ int renderCommand(const RenderCommandOptions& options, std::ostream& out, std::o
   settings.hide_walls = options.hide_walls;
   settings.width = options.width;
   settings.height = options.height;
-  const std::filesystem::path png = options.out.value_or(options.result.parent_path() / "packing.png");
+  const std::filesystem::path png = options.out.value_or(options.result.parent_path() / result_file::kPicture);
   try {
     render::writeBytes(png, render::packingPng(result.snapshot, frame, settings));
   } catch (const std::exception& e) {

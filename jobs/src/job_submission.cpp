@@ -1,9 +1,9 @@
-#include "cubepack/server/job_submission.hpp"
+#include "cubepack/jobs/job_submission.hpp"
 
 #include <cstdio>
 #include <stdexcept>
 
-namespace cubepack::server {
+namespace cubepack {
 
 namespace {
 
@@ -55,4 +55,4 @@ Submission checkSubmission(std::string_view body, const SubmissionLimits& limits
   return out;
 }
 
-}  // namespace cubepack::server
+}  // namespace cubepack

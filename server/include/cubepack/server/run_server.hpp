@@ -1,16 +1,12 @@
 #pragma once
-// `cubepack serve`: the job server (docs/architecture.md, "The server's API"). Listens on 127.0.0.1 unless
+// The job server (docs/architecture.md, "The server's API"). Listens on 127.0.0.1 unless
 // told otherwise, and anywhere else only with a bearer token. SIGTERM or SIGINT stops it gracefully: the
 // running jobs checkpoint and go on at the next start on the same data folder.
 #include <filesystem>
 #include <optional>
 #include <string>
 
-#include "cubepack/server/job_submission.hpp"
-
-namespace CLI {
-class App;
-}
+#include "cubepack/jobs/job_submission.hpp"
 
 namespace cubepack::server {
 
@@ -26,10 +22,7 @@ struct ServeOptions {
   SubmissionLimits limits;
 };
 
-/// Register `serve` and its options on the executable's command line.
-CLI::App* addServeSubcommand(CLI::App& app, ServeOptions& options);
-
 /// Run the server until SIGTERM/SIGINT; returns the exit code (2 for bad options, 1 if it cannot start).
-int serveCommand(ServeOptions options);
+int runServer(ServeOptions options);
 
 }  // namespace cubepack::server

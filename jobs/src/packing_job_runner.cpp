@@ -1,16 +1,17 @@
-#include "cubepack/app/packing_job_runner.hpp"
+#include "cubepack/jobs/packing_job_runner.hpp"
 
 #include <chrono>
 #include <fstream>
 #include <optional>
 #include <stdexcept>
 
-#include "cubepack/app/packing_snapshots.hpp"
+#include "cubepack/jobs/packing_snapshots.hpp"
 #include "cubepack/io/checkpoint_file.hpp"
-#include "cubepack/io/job_config.hpp"
+#include "cubepack/jobs/job_config.hpp"
 #include "cubepack/io/result_file.hpp"
 #include "cubepack/io/series_csv.hpp"
 #include "cubepack/io/summary_json.hpp"
+#include "cubepack/jobs/result_files.hpp"
 
 namespace cubepack {
 
@@ -24,8 +25,6 @@ void writeText(const std::filesystem::path& path, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
-// The loose packing is kept as its own small result file, so a resumed job measures exactly the same state.
-constexpr const char* kLooseFile = "loose.h5";
 
 }  // namespace
 
@@ -39,8 +38,8 @@ analysis::AnalysisSettings jobAnalysisSettings(const PackingJob& job) {
 PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job_document,
                                 const PackingRunOptions& options) {
   std::filesystem::create_directories(options.out);
-  const auto checkpoint_path = options.out / "checkpoint.h5";
-  const auto loose_path = options.out / kLooseFile;
+  const auto checkpoint_path = options.out / result_file::kCheckpoint;
+  const auto loose_path = options.out / result_file::kLoose;
   const auto started = Clock::now();
 
   VibratedPacking packing(job);
@@ -71,10 +70,10 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
     if (std::filesystem::exists(loose_path))
       loose = analysis::analyzePacking(readResultFile(loose_path).snapshot, settings);
   } else {
-    writeText(options.out / "job.json", job_json);
+    writeText(options.out / result_file::kJob, job_json);
     series.push_back(packing.probe());
   }
-  SeriesCsvWriter csv(options.out / "series.csv");
+  SeriesCsvWriter csv(options.out / result_file::kSeries);
   for (const ProgressRecord& r : series) {
     csv.append(r);
     if (options.on_progress) options.on_progress(r, options.resume);
@@ -151,14 +150,14 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
   inputs.time_step = packing.job().simulation.time_step;
   inputs.settle_timed_out = packing.protocolState().settle_timed_out;
   const nlohmann::json summary = summaryJson(inputs);
-  writeText(options.out / "summary.json", summary.dump(2) + "\n");
+  writeText(options.out / result_file::kSummary, summary.dump(2) + "\n");
 
   ResultFile result;
   result.job_json = job_json;
   result.snapshot = final_state;
   result.series = series;
   result.checkpoint = Checkpoint{job_json, packing.protocolState(), packing.simulation().dynamicState(), series, runnerState()};
-  writeResultFile(options.out / "result.h5", result, ResultAnalyses{final_packing, loose});
+  writeResultFile(options.out / result_file::kResult, result, ResultAnalyses{final_packing, loose});
   snapshots.writeFinal(final_state, series, *loose, final_packing);
   return {true, summary};
 }

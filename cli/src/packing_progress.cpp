@@ -1,4 +1,4 @@
-#include "cubepack/app/packing_progress.hpp"
+#include "cubepack/cli/packing_progress.hpp"
 
 #include <cmath>
 #include <string>

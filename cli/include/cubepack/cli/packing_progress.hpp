@@ -5,7 +5,7 @@
 #include <chrono>
 #include <cstdio>
 
-#include "cubepack/app/progress_meter.hpp"
+#include "cubepack/cli/progress_meter.hpp"
 #include "cubepack/vibrated_packing.hpp"
 
 namespace cubepack {

@@ -1,4 +1,4 @@
-#include "cubepack/app/packing_snapshots.hpp"
+#include "cubepack/jobs/packing_snapshots.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -7,16 +7,11 @@
 #include "cubepack/render/packing_image.hpp"
 #include "cubepack/render/png_bytes.hpp"
 #include "cubepack/render/vtu_file.hpp"
+#include "cubepack/jobs/result_files.hpp"
 
 namespace cubepack {
 
 namespace {
-
-std::string numbered(int index, const char* extension) {
-  char name[32];
-  std::snprintf(name, sizeof name, "packing_%04d.%s", index, extension);
-  return name;
-}
 
 render::PackingImageSettings imageSettings(const PngOutputConfig& png, render::ImageColoring coloring) {
   render::PackingImageSettings s;
@@ -54,18 +49,18 @@ void PackingSnapshots::replay(const std::vector<ProgressRecord>& series, double 
   entries_.clear();
   for (std::size_t i = 1; i < series.size(); ++i)
     if (due(series[i - 1], series[i], vibration_start))
-      entries_.push_back({series[i].time, numbered(static_cast<int>(entries_.size()), "vtu")});
+      entries_.push_back({series[i].time, result_file::snapshotName(static_cast<int>(entries_.size()), "vtu")});
 }
 
 void PackingSnapshots::write(const Snapshot& state, const ProgressRecord& record) {
   const int index = static_cast<int>(entries_.size());
   const render::PackingFrame frame{name_, record.time, phaseName(record.phase), record.density};
-  render::writePackingVtu(folder_ / numbered(index, "vtu"), state, frame);
+  render::writePackingVtu(folder_ / result_file::snapshotName(index, "vtu"), state, frame);
   if (output_.png.snapshots)
-    render::writeBytes(folder_ / numbered(index, "png"),
+    render::writeBytes(folder_ / result_file::snapshotName(index, "png"),
                        render::packingPng(state, frame, imageSettings(output_.png, configured(output_.png))));
-  entries_.push_back({record.time, numbered(index, "vtu")});
-  render::writePvd(folder_ / "packing.pvd", entries_);
+  entries_.push_back({record.time, result_file::snapshotName(index, "vtu")});
+  render::writePvd(folder_ / result_file::kPvd, entries_);
 }
 
 void PackingSnapshots::writeFinal(const Snapshot& state, const std::vector<ProgressRecord>& series,
@@ -76,14 +71,14 @@ void PackingSnapshots::writeFinal(const Snapshot& state, const std::vector<Progr
   last.density = final_packing.density.solid;
   write(state, last);
   const render::PackingFrame frame{name_, state.time, phaseName(Phase::Done), final_packing.density.solid};
-  render::writePackingVtu(folder_ / "packing.vtu", state, frame);
+  render::writePackingVtu(folder_ / result_file::kVtu, state, frame);
 
   const auto orientation =
       render::packingPng(state, frame, imageSettings(output_.png, render::ImageColoring::Orientation));
   const auto cn = render::packingPng(state, frame, imageSettings(output_.png, render::ImageColoring::Coordination));
-  render::writeBytes(folder_ / "packing_orientation.png", orientation);
-  render::writeBytes(folder_ / "packing_cn.png", cn);
-  render::writeBytes(folder_ / "packing.png",
+  render::writeBytes(folder_ / result_file::kOrientationPicture, orientation);
+  render::writeBytes(folder_ / result_file::kCnPicture, cn);
+  render::writeBytes(folder_ / result_file::kPicture,
                      configured(output_.png) == render::ImageColoring::Coordination ? cn : orientation);
 
   render::DensityPlotSettings plot;
@@ -92,7 +87,7 @@ void PackingSnapshots::writeFinal(const Snapshot& state, const std::vector<Progr
   plot.final_density = final_packing.density.solid;
   plot.width = output_.png.width;
   plot.height = output_.png.height;
-  render::writeBytes(folder_ / "density.png", render::densityPlotPng(series, plot));
+  render::writeBytes(folder_ / result_file::kDensityPlot, render::densityPlotPng(series, plot));
 }
 
 }  // namespace cubepack

@@ -1,4 +1,4 @@
-#include "cubepack/io/job_config.hpp"
+#include "cubepack/jobs/job_config.hpp"
 
 #include <algorithm>
 #include <cstdio>

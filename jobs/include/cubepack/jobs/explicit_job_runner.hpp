@@ -1,15 +1,14 @@
 #pragma once
 // Runs an explicit-body job: the bodies and walls it lists, for its duration, recording trajectory.csv.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <vector>
 
-#include "cubepack/io/job_config.hpp"
+#include "cubepack/jobs/job_config.hpp"
 #include "cubepack/simulation.hpp"
 
 namespace cubepack {
-
-class ProgressMeter;
 
 /// A job's world built and checked, ready for step 1.
 struct PreparedJob {
@@ -43,6 +42,9 @@ struct RunSummary {
 /// Write `out_dir`/job.json, then run, writing `out_dir`/trajectory.csv: a record at step 0, every
 /// `record.every_steps` steps and at the last step. Throws SimulationError when the state goes non-finite
 /// (the records so far stay in the file), std::runtime_error when a file cannot be written.
-RunSummary runExplicitJob(PreparedJob& job, const std::filesystem::path& out_dir, ProgressMeter* progress);
+/// Told after each step: steps done, simulated time (s).
+using StepProgress = std::function<void(long steps, double time)>;
+
+RunSummary runExplicitJob(PreparedJob& job, const std::filesystem::path& out_dir, const StepProgress& progress = {});
 
 }  // namespace cubepack

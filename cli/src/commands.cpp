@@ -1,15 +1,16 @@
-#include "cubepack/app/commands.hpp"
+#include "cubepack/cli/commands.hpp"
 
 #include <cctype>
 #include <ctime>
 #include <ostream>
 
-#include "cubepack/app/explicit_job_runner.hpp"
-#include "cubepack/app/packing_job_runner.hpp"
-#include "cubepack/app/packing_progress.hpp"
-#include "cubepack/io/job_config.hpp"
+#include "cubepack/jobs/explicit_job_runner.hpp"
+#include "cubepack/jobs/packing_job_runner.hpp"
+#include "cubepack/cli/packing_progress.hpp"
+#include "cubepack/jobs/job_config.hpp"
 #include "cubepack/io/result_file.hpp"
 #include "cubepack/io/summary_json.hpp"
+#include "cubepack/jobs/result_files.hpp"
 
 namespace cubepack {
 
@@ -154,7 +155,7 @@ int validateCommand(const std::filesystem::path& job, std::ostream& out, std::os
 }
 
 int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err, std::FILE* progress_out) {
-  const auto parse = loadJobConfig(options.resume && options.out ? *options.out / "job.json" : options.job);
+  const auto parse = loadJobConfig(options.resume && options.out ? *options.out / result_file::kJob : options.job);
   if (!parse.ok()) {
     printErrors(parse.errors, err);
     return kExitBadInput;
@@ -175,9 +176,9 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err, 
   const auto folder = options.out ? *options.out : defaultOutputFolder(job.config.name);
   ProgressMeter progress(job.steps, options.progress, progress_out);
   try {
-    const auto summary = runExplicitJob(job, folder, &progress);
+    const auto summary = runExplicitJob(job, folder, [&](long n, double t) { progress.update(n, t); });
     progress.finish();
-    out << "wrote " << (folder / "job.json").string() << " and " << (folder / "trajectory.csv").string() << ": "
+    out << "wrote " << (folder / result_file::kJob).string() << " and " << (folder / result_file::kTrajectory).string() << ": "
         << summary.steps << " steps of " << *job.config.time_step << " s, " << summary.records << " records, "
         << summary.wall_time << " s wall time\n";
     return kExitOk;

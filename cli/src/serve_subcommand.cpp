@@ -1,0 +1,37 @@
+#include "cubepack/cli/serve_subcommand.hpp"
+
+#include <CLI/CLI.hpp>
+
+namespace cubepack {
+
+CLI::App* addServeSubcommand(CLI::App& app, server::ServeOptions& o) {
+  auto* serve = app.add_subcommand("serve", "Run the job server: REST API under /api, the status page at /, jobs run "
+                                            "in submission order; log lines (JSON) on stderr");
+  serve->add_option("--host", o.host, "Address to listen on; other than loopback only with --token")
+      ->capture_default_str();
+  serve->add_option("--port,-p", o.port, "TCP port; 0 picks a free one (see the \"listening\" log line)")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  serve->add_option("--data,-d", o.data, "Data folder: jobs.db and jobs/<id>/")->capture_default_str();
+  serve->add_option("--workers,-w", o.workers, "Jobs run at once")->check(CLI::Range(1, 256))->capture_default_str();
+  serve->add_option("--cores", o.cores, "Cores the jobs share (workers x a job's threads stay within it; 0: all)")
+      ->check(CLI::NonNegativeNumber);
+  serve->add_option("--max-queued", o.max_queued, "Waiting jobs beyond which a submission gets 503")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  serve->add_option("--max-particles", o.limits.max_particles, "Largest particle count of a job")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  serve->add_option("--max-simulated-time", o.limits.max_simulated_time,
+                    "Longest protocol a job may ask for: pour.max_time + vibration + relax.max_time (s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  serve->add_option("--max-body", o.limits.max_body_bytes, "Largest request body (bytes)")
+      ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30))
+      ->capture_default_str();
+  serve->add_option("--token", o.token, "Bearer token required on /api (but health); default $CUBEPACK_TOKEN");
+  serve->add_option("--web", o.web, "Folder of the status page (default: the source tree's web/)");
+  return serve;
+}
+
+}  // namespace cubepack

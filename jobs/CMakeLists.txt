@@ -1,0 +1,14 @@
+# The job layer: a job file parsed and checked into a typed job, the runners that carry it through the engine
+# and write its outputs, and the names of those outputs. The CLI and the server both stand on it.
+add_library(cubepack_jobs
+  src/job_config.cpp
+  src/job_submission.cpp
+  src/explicit_job_runner.cpp
+  src/packing_job_runner.cpp
+  src/packing_snapshots.cpp
+  src/progress_tracker.cpp
+  src/result_files.cpp
+)
+target_include_directories(cubepack_jobs PUBLIC include PRIVATE src)
+target_link_libraries(cubepack_jobs PUBLIC cubepack_io cubepack_render cubepack_engine nlohmann_json::nlohmann_json)
+target_compile_definitions(cubepack_jobs PRIVATE CUBEPACK_VERSION="${PROJECT_VERSION}")
