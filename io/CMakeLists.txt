@@ -1,11 +1,10 @@
-# Result files: result.h5 and checkpoint.h5 (HDF5), series.csv, summary.json, trajectory.csv.
+# Result files: result.h5 and checkpoint.h5 (HDF5), series.csv, trajectory.csv.
 add_library(cubepack_io
   src/trajectory_writer.cpp
   src/h5_io.cpp
   src/checkpoint_file.cpp
   src/result_file.cpp
   src/series_csv.cpp
-  src/summary_json.cpp
 )
 target_include_directories(cubepack_io PUBLIC include PRIVATE src)
 target_compile_definitions(cubepack_io PRIVATE CUBEPACK_VERSION="${PROJECT_VERSION}")

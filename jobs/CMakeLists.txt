@@ -8,6 +8,7 @@ add_library(cubepack_jobs
   src/packing_snapshots.cpp
   src/progress_tracker.cpp
   src/result_files.cpp
+  src/summary_json.cpp
 )
 target_include_directories(cubepack_jobs PUBLIC include PRIVATE src)
 target_link_libraries(cubepack_jobs PUBLIC cubepack_io cubepack_render cubepack_engine nlohmann_json::nlohmann_json)

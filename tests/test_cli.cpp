@@ -298,17 +298,17 @@ TEST(JobRunner, AutomaticTimeStepResolvesTheFallToTheFloor) {
                     {"walls", {{{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}}};
   const auto parse = cubepack::parseJobConfig(job);
   ASSERT_TRUE(parse.ok());
-  EXPECT_DOUBLE_EQ(cubepack::expectedMaxSpeed(parse.config, {0.005}), std::sqrt(2 * 9.81 * 0.025));
+  EXPECT_DOUBLE_EQ(cubepack::expectedMaxSpeed(parse.config.explicitBodies(), {0.005}), std::sqrt(2 * 9.81 * 0.025));
   auto prepared = cubepack::prepareExplicitJob(parse.config);
   ASSERT_TRUE(prepared.job);
   const auto& shape = prepared.job->simulation.shape(0);
-  EXPECT_EQ(*prepared.job->config.time_step,
-            cubepack::autoTimeStep({shape}, parse.config.material, parse.config.wall_material,
+  EXPECT_EQ(prepared.job->config.simulation().time_step,
+            cubepack::autoTimeStep({shape}, parse.config.simulation().material, parse.config.simulation().wall_material,
                                    std::sqrt(2 * 9.81 * 0.025)));
   // Without gravity and at rest, the floor of 0.1 m/s.
   json still = job;
   still["gravity"] = {0, 0, 0};
-  EXPECT_EQ(cubepack::expectedMaxSpeed(cubepack::parseJobConfig(still).config, {0.005}), 0.1);
+  EXPECT_EQ(cubepack::expectedMaxSpeed(cubepack::parseJobConfig(still).config.explicitBodies(), {0.005}), 0.1);
 }
 
 }  // namespace

@@ -33,23 +33,25 @@ TEST(JobConfig, MinimalJobGetsEveryDefault) {
     "bodies": [ { "shape": { "type": "sphere", "radius": 0.005 }, "position": [0, 0, 0.01] } ]
   })"));
   ASSERT_TRUE(parse.ok()) << toString(parse.errors.front());
-  const JobConfig& c = parse.config;
-  EXPECT_EQ(c.name, "job");
-  EXPECT_EQ(c.seed, 1);
-  EXPECT_EQ(c.material.density, 2500.0);
-  EXPECT_EQ(c.material.youngs_modulus, 1e7);
-  EXPECT_EQ(c.material.poisson_ratio, 0.29);
-  EXPECT_EQ(c.material.sliding_friction, 0.3);
-  EXPECT_EQ(c.material.rolling_friction, 0.002);
-  EXPECT_EQ(c.material.damping_normal, 0.3);
-  EXPECT_EQ(c.material.damping_tangential, 0.3);
-  EXPECT_FALSE(c.material.restitution.has_value());
-  EXPECT_EQ(c.wall_material.youngs_modulus, 1e7);
+  EXPECT_EQ(parse.config.name, "job");
+  ASSERT_FALSE(parse.config.isPackingJob());
+  const ExplicitJobConfig& c = parse.config.explicitBodies();
+  const SimulationSettings& sim = c.simulation;
+  EXPECT_EQ(c.seed, 1u);
+  EXPECT_EQ(sim.material.density, 2500.0);
+  EXPECT_EQ(sim.material.youngs_modulus, 1e7);
+  EXPECT_EQ(sim.material.poisson_ratio, 0.29);
+  EXPECT_EQ(sim.material.sliding_friction, 0.3);
+  EXPECT_EQ(sim.material.rolling_friction, 0.002);
+  EXPECT_EQ(sim.material.damping_normal, 0.3);
+  EXPECT_EQ(sim.material.damping_tangential, 0.3);
+  EXPECT_FALSE(sim.material.restitution.has_value());
+  EXPECT_EQ(sim.wall_material.youngs_modulus, 1e7);
   EXPECT_EQ(c.mass_model, MassModel::Union);
-  EXPECT_EQ(c.gravity, Vec3(0, 0, -9.81));
-  EXPECT_FALSE(c.time_step.has_value());  // "auto"
+  EXPECT_EQ(sim.gravity, Vec3(0, 0, -9.81));
+  EXPECT_EQ(sim.time_step, 0.0);  // "auto"
   EXPECT_EQ(c.duration, 0.5);
-  EXPECT_EQ(c.threads, 0);
+  EXPECT_EQ(sim.threads, 0);
   EXPECT_EQ(c.record.every_steps, 100);
   EXPECT_EQ(c.initial_overlap_tolerance, 0.01);
   EXPECT_TRUE(c.walls.empty());
@@ -66,7 +68,7 @@ TEST(JobConfig, MinimalJobGetsEveryDefault) {
 TEST(JobConfig, ShapesAreMappedWithTheirDefaults) {
   const auto parse = parseJobConfig(baseJob());
   ASSERT_TRUE(parse.ok()) << toString(parse.errors.front());
-  const auto& bodies = parse.config.bodies;
+  const auto& bodies = parse.config.explicitBodies().bodies;
   ASSERT_EQ(bodies.size(), 4u);
   const ShapeSpec& cube = bodies[1].shape;
   EXPECT_EQ(cube.type, ShapeSpec::Type::Cube);
@@ -82,9 +84,9 @@ TEST(JobConfig, ShapesAreMappedWithTheirDefaults) {
   ASSERT_EQ(spheres.centres.size(), 2u);
   EXPECT_EQ(spheres.centres[1], Vec3(0.005, 0, 0));
   EXPECT_EQ(spheres.radii, (std::vector<double>{0.004, 0.004}));
-  ASSERT_EQ(parse.config.walls.size(), 1u);
-  EXPECT_EQ(parse.config.walls[0].normal, Vec3::UnitZ());
-  EXPECT_EQ(parse.config.walls[0].motion.amplitude, 0.0);
+  ASSERT_EQ(parse.config.explicitBodies().walls.size(), 1u);
+  EXPECT_EQ(parse.config.explicitBodies().walls[0].normal, Vec3::UnitZ());
+  EXPECT_EQ(parse.config.explicitBodies().walls[0].motion.amplitude, 0.0);
 }
 
 TEST(JobConfig, GivenValuesAreKept) {
@@ -107,16 +109,17 @@ TEST(JobConfig, GivenValuesAreKept) {
   j["walls"][0]["motion"] = {{"axis", {0, 0, 2}}, {"amplitude", 1e-3}, {"frequency", 50}, {"phase", 0.5}};
   const auto parse = parseJobConfig(j);
   ASSERT_TRUE(parse.ok()) << toString(parse.errors.front());
-  const JobConfig& c = parse.config;
-  EXPECT_EQ(c.name, "drop");
-  EXPECT_EQ(c.seed, 7);
+  EXPECT_EQ(parse.config.name, "drop");
+  const ExplicitJobConfig& c = parse.config.explicitBodies();
+  const SimulationSettings& sim = c.simulation;
+  EXPECT_EQ(c.seed, 7u);
   EXPECT_EQ(c.mass_model, MassModel::Solid);
-  EXPECT_EQ(c.time_step, 2e-6);
-  EXPECT_EQ(c.threads, 2);
-  EXPECT_EQ(c.gravity, Vec3(0, -9.81, 0));
+  EXPECT_EQ(sim.time_step, 2e-6);
+  EXPECT_EQ(sim.threads, 2);
+  EXPECT_EQ(sim.gravity, Vec3(0, -9.81, 0));
   EXPECT_EQ(c.record.every_steps, 1000);
-  EXPECT_EQ(c.material.restitution, 0.5);
-  EXPECT_EQ(c.material.sliding_friction, 0.4);
+  EXPECT_EQ(sim.material.restitution, 0.5);
+  EXPECT_EQ(sim.material.sliding_friction, 0.4);
   const BodyConfig& b = c.bodies[1];
   EXPECT_EQ(b.shape.spheres_per_edge, 3);
   EXPECT_EQ(b.shape.sphere_radius, 0.002);
@@ -163,7 +166,7 @@ TEST(JobConfig, EqualityNoticesAChange) {
   ASSERT_TRUE(parse.ok());
   JobConfig other = parse.config;
   EXPECT_EQ(other, parse.config);
-  other.bodies[3].shape.radii[1] = 0.003;
+  other.explicitBodies().bodies[3].shape.radii[1] = 0.003;
   EXPECT_FALSE(other == parse.config);
 }
 

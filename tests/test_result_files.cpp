@@ -14,7 +14,7 @@
 #include "cubepack/io/checkpoint_file.hpp"
 #include "cubepack/io/result_file.hpp"
 #include "cubepack/io/series_csv.hpp"
-#include "cubepack/io/summary_json.hpp"
+#include "cubepack/jobs/summary_json.hpp"
 #include "cubepack/vibrated_packing.hpp"
 
 namespace cubepack {
@@ -421,8 +421,7 @@ TEST(SeriesCsv, AppendedRowsAreOnDiskAtOnce) {
 
 TEST(SummaryJson, HasTheFieldsAndNoNaN) {
   const PackingRun& run = sharedRun();
-  SummaryInputs in;
-  in.job_name = "small";
+  PackingResult in;
   in.loose = run.loose;
   in.final_packing = run.final_packing;
   in.final_packing.coordination.mean_in_region = std::numeric_limits<double>::quiet_NaN();  // as for an empty region
@@ -441,7 +440,7 @@ TEST(SummaryJson, HasTheFieldsAndNoNaN) {
   EXPECT_DOUBLE_EQ(t.element_sphere_steps_per_s, 20.0 * 27.0 * in.steps / in.wall_time);
   EXPECT_DOUBLE_EQ(t.body_steps_per_s, 20.0 * in.steps / in.wall_time);
 
-  const nlohmann::json summary = summaryJson(in);
+  const nlohmann::json summary = summaryJson("small", in);
   for (const char* field : {"loose_density", "final_density", "density_gain", "coordination", "rdf", "order",
                             "contact_types", "bed_height", "max_overlap", "max_overlap_fraction_of_a", "wall_time_s",
                             "steps", "time_step", "element_sphere_steps_per_s", "body_steps_per_s",

@@ -9,7 +9,7 @@
 #include "cubepack/cli/packing_progress.hpp"
 #include "cubepack/jobs/job_config.hpp"
 #include "cubepack/io/result_file.hpp"
-#include "cubepack/io/summary_json.hpp"
+#include "cubepack/jobs/summary_json.hpp"
 #include "cubepack/jobs/result_files.hpp"
 
 namespace cubepack {
@@ -42,15 +42,15 @@ std::string number(double v, const char* format = "%.4f") {
   return text;
 }
 
+std::string servedFileList() {
+  std::string list;
+  for (const auto& name : result_file::servedNames()) list += (list.empty() ? "" : ", ") + name;
+  return list;
+}
+
 int runPackingCommand(const JobConfig& config, const RunOptions& options, std::ostream& out, std::ostream& err,
                       std::FILE* progress_out) {
-  PackingJob job;
-  try {
-    job = toPackingJob(config);
-  } catch (const std::invalid_argument& e) {
-    err << "vibration: " << e.what() << "\n";
-    return kExitBadInput;
-  }
+  const PackingJob& job = config.packing().job;
   const auto folder = options.out ? *options.out : defaultOutputFolder(config.name);
   PackingProgress progress(options.progress, progress_out);
   double vibration_start = -1, vibration_end = -1;
@@ -58,29 +58,26 @@ int runPackingCommand(const JobConfig& config, const RunOptions& options, std::o
   PackingRunOptions run;
   run.out = folder;
   run.resume = options.resume;
-  run.output = config.packing.output;
   run.on_progress = [&](const ProgressRecord& r, bool) {
     if (r.phase == Phase::Vibrate && last == Phase::Pour) {
       vibration_start = r.time;
-      vibration_end = r.time + job.vibration.cycles / job.vibration.frequency;
+      vibration_end = r.time + job.vibration.duration();
     }
     last = r.phase;
     progress.update(r, vibration_start, vibration_end);
   };
   try {
-    const PackingRunOutcome outcome = runPackingJob(job, toJson(config), run);
+    const PackingRunOutcome outcome = runPackingJob(config, run);
     progress.finish();
-    const auto& s = outcome.summary;
-    auto value = [](const nlohmann::json& j) { return j.is_number() ? j.get<double>() : std::nan(""); };
-    out << "loose density " << number(value(s["loose_density"]["solid"])) << " (after pouring), final density "
-        << number(value(s["final_density"]["solid"])) << " +- " << number(value(s["final_density"]["solid_error"]))
-        << " (true cubes in the sampling region; sphere envelope " << number(value(s["final_density"]["envelope"]))
-        << ")\n"
-        << "mean CN " << number(value(s["coordination"]["mean_in_region"]), "%.2f") << ", P4 "
-        << number(value(s["order"]["p4"]), "%.3f") << ", S2 " << number(value(s["order"]["s2"]), "%.3f") << "\n"
-        << "outputs in " << folder.string()
-        << "/ (job.json, series.csv, summary.json, result.h5, packing.vtu, packing.pvd, packing.png, density.png), "
-        << number(value(s["wall_time_s"]), "%.0f") << " s wall time\n";
+    const PackingResult& r = *outcome.result;
+    const analysis::PackingAnalysis& f = r.final_packing;
+    out << "loose density " << number(r.loose.density.solid) << " (after pouring), final density "
+        << number(f.density.solid) << " +- " << number(f.density.solid_error)
+        << " (true cubes in the sampling region; sphere envelope " << number(f.density.envelope) << ")\n"
+        << "mean CN " << number(f.coordination.mean_in_region, "%.2f") << ", P4 " << number(f.orientation.p4, "%.3f")
+        << ", S2 " << number(f.orientation.s2, "%.3f") << "\n"
+        << "outputs in " << folder.string() << "/ (" << servedFileList() << "), " << number(r.wall_time, "%.0f")
+        << " s wall time\n";
     return kExitOk;
   } catch (const SimulationError& e) {
     progress.finish();
@@ -102,25 +99,14 @@ int runPackingCommand(const JobConfig& config, const RunOptions& options, std::o
 int analyzeCommand(const std::filesystem::path& result, std::ostream& out, std::ostream& err) {
   try {
     const ResultFile file = readResultFile(result);
-    const auto job = nlohmann::json::parse(file.job_json);
+    const JobParse job = parseJobConfigText(file.job_json);
     analysis::AnalysisSettings settings;
-    settings.density.seed = job.value("seed", 1);
-    const analysis::PackingAnalysis a = analysis::analyzePacking(file.snapshot, settings);
-    SummaryInputs inputs;
-    inputs.job_name = job.value("name", "job");
-    inputs.loose = a;
-    inputs.final_packing = a;
-    nlohmann::json summary = summaryJson(inputs);
-    nlohmann::json report = {{"file", result.string()},
-                             {"time", file.snapshot.time},
-                             {"bodies", file.snapshot.bodyCount()},
-                             {"density", summary["final_density"]},
-                             {"bed_height", summary["bed_height"]},
-                             {"coordination", summary["coordination"]},
-                             {"rdf", summary["rdf"]},
-                             {"order", summary["order"]},
-                             {"contact_types", summary["contact_types"]},
-                             {"units", summary["units"]}};
+    if (job.ok())
+      settings.density.seed = job.config.isPackingJob() ? job.config.packing().job.seed : job.config.explicitBodies().seed;
+    nlohmann::json report = packingAnalysisJson(analysis::analyzePacking(file.snapshot, settings));
+    report["file"] = result.string();
+    report["time"] = file.snapshot.time;
+    report["bodies"] = file.snapshot.bodyCount();
     out << report.dump(2) << "\n";
     return kExitOk;
   } catch (const std::exception& e) {
@@ -136,12 +122,6 @@ int validateCommand(const std::filesystem::path& job, std::ostream& out, std::os
     return kExitBadInput;
   }
   if (parse.config.isPackingJob()) {
-    try {
-      (void)toPackingJob(parse.config);
-    } catch (const std::invalid_argument& e) {
-      err << "vibration: " << e.what() << "\n";
-      return kExitBadInput;
-    }
     out << toJsonText(parse.config);
     return kExitOk;
   }
@@ -161,7 +141,7 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err, 
     return kExitBadInput;
   }
   JobConfig config = parse.config;
-  if (options.threads) config.threads = *options.threads;
+  if (options.threads) config.simulation().threads = *options.threads;
   if (config.isPackingJob()) return runPackingCommand(config, options, out, err, progress_out);
   if (options.resume) {
     err << "--resume: only vibrated-packing jobs keep checkpoints\n";
@@ -179,7 +159,7 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err, 
     const auto summary = runExplicitJob(job, folder, [&](long n, double t) { progress.update(n, t); });
     progress.finish();
     out << "wrote " << (folder / result_file::kJob).string() << " and " << (folder / result_file::kTrajectory).string() << ": "
-        << summary.steps << " steps of " << *job.config.time_step << " s, " << summary.records << " records, "
+        << summary.steps << " steps of " << job.config.simulation().time_step << " s, " << summary.records << " records, "
         << summary.wall_time << " s wall time\n";
     return kExitOk;
   } catch (const SimulationError& e) {

@@ -9,12 +9,11 @@ namespace cubepack {
 
 int ShapeTemplate::surfaceCount() const { return static_cast<int>(std::count(surface.begin(), surface.end(), true)); }
 
-namespace {
-
-// As io's defaultSphereRadius: L/(n + 2), at most a quarter of the shortest edge.
 double defaultSphereRadius(const ShapeSpec& spec) {
   return std::min(spec.sides.maxCoeff() / (spec.spheres_per_edge + 2), spec.sides.minCoeff() / 4);
 }
+
+namespace {
 
 // An n_x x n_y x n_z lattice of spheres of radius r whose envelope just fits the box `sides`: centres spaced
 // (side - 2r)/(n - 1) along each axis, the count along the longest edge given, the others chosen so the spacing

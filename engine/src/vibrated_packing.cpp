@@ -1,5 +1,6 @@
 #include "cubepack/vibrated_packing.hpp"
 
+#include <cassert>
 #include <cmath>
 #include <random>
 #include <stdexcept>
@@ -18,17 +19,15 @@ const char* phaseName(Phase phase) {
   return "?";
 }
 
-void resolveVibration(VibrationSettings& v, double g, bool amplitude_given, bool frequency_given, bool gamma_given) {
-  const int given = int(amplitude_given) + int(frequency_given) + int(gamma_given);
-  if (given != 2) throw std::invalid_argument("vibration: give exactly two of amplitude, frequency and gamma");
-  if (!(g > 0)) throw std::invalid_argument("vibration: gravity must not be zero");
-  if (!frequency_given) {
-    if (!(v.amplitude > 0)) throw std::invalid_argument("vibration.amplitude: must be > 0 to find the frequency");
+void resolveVibration(VibrationSettings& v, double g, VibrationGiven given) {
+  assert(g > 0);
+  if (given == VibrationGiven::AmplitudeGamma) {
+    assert(v.amplitude > 0 && v.gamma > 0);
     v.frequency = std::sqrt(v.gamma * g / v.amplitude) / (2 * kPi);
   }
   const double omega = 2 * kPi * v.frequency;
-  if (!amplitude_given) v.amplitude = v.gamma * g / (omega * omega);
-  if (!gamma_given) v.gamma = v.amplitude * omega * omega / g;
+  if (given == VibrationGiven::FrequencyGamma) v.amplitude = v.gamma * g / (omega * omega);
+  if (given == VibrationGiven::AmplitudeFrequency) v.gamma = v.amplitude * omega * omega / g;
 }
 
 double pourMaxSpeed(const PackingJob& job, double insertion_height) {
@@ -108,7 +107,7 @@ void VibratedPacking::enterPhase(Phase next) {
   state_.phase_start = sim_.time();
   if (next == Phase::Vibrate) {
     state_.vibration_start = sim_.time();
-    state_.vibration_end = state_.vibration_start + job_.vibration.cycles / job_.vibration.frequency;
+    state_.vibration_end = state_.vibration_start + job_.vibration.duration();
     applyContainerMotion();
   }
 }

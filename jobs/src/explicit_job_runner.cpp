@@ -28,7 +28,7 @@ std::string percent(double fraction) {
 
 }  // namespace
 
-double expectedMaxSpeed(const JobConfig& config, const std::vector<double>& bounding_radius) {
+double expectedMaxSpeed(const ExplicitJobConfig& config, const std::vector<double>& bounding_radius) {
   const auto& bodies = config.bodies;
   double body_speed = 0;
   for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -36,9 +36,10 @@ double expectedMaxSpeed(const JobConfig& config, const std::vector<double>& boun
   }
   // Speed gained in free fall, v = sqrt(2 g h), over the largest drop any body can make.
   double fall = 0;
-  const double g = config.gravity.norm();
+  const Vec3& gravity = config.simulation.gravity;
+  const double g = gravity.norm();
   if (g > 0 && !bodies.empty()) {
-    const Vec3 up = -config.gravity / g;
+    const Vec3 up = -gravity / g;
     double lowest = std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < bodies.size(); ++i) lowest = std::min(lowest, bodies[i].position.dot(up) - bounding_radius[i]);
     for (std::size_t i = 0; i < bodies.size(); ++i) {
@@ -60,10 +61,12 @@ double expectedMaxSpeed(const JobConfig& config, const std::vector<double>& boun
   return std::max(0.1, body_speed + std::sqrt(2 * g * fall) + wall_speed);
 }
 
-JobPreparation prepareExplicitJob(const JobConfig& config) {
+JobPreparation prepareExplicitJob(const JobConfig& job) {
   JobPreparation result;
-  result.errors = validateJobConfig(config);
+  result.errors = validateJobConfig(job);
   if (!result.errors.empty()) return result;
+  const ExplicitJobConfig& config = job.explicitBodies();
+  const SimulationSettings& settings = config.simulation;
 
   // One template per distinct shape: equal specs have equal JSON, which keys the cache.
   std::map<std::string, int> template_of;
@@ -76,7 +79,7 @@ JobPreparation prepareExplicitJob(const JobConfig& config) {
     auto it = template_of.find(key);
     if (it == template_of.end()) {
       try {
-        templates.push_back(makeTemplate(spec, config.material.density, config.mass_model));
+        templates.push_back(makeTemplate(spec, settings.material.density, config.mass_model));
       } catch (const std::invalid_argument& e) {
         result.errors.push_back({bodyField(i) + ".shape", e.what()});
         return result;
@@ -87,19 +90,15 @@ JobPreparation prepareExplicitJob(const JobConfig& config) {
     bounding_radius.push_back(templates[it->second].bounding_radius);
   }
 
-  JobConfig filled = config;
+  JobConfig filled = job;
+  SimulationSettings& filled_settings = filled.simulation();
   const double max_speed = expectedMaxSpeed(config, bounding_radius);
-  if (!filled.time_step) filled.time_step = autoTimeStep(templates, config.material, config.wall_material, max_speed);
+  if (!(filled_settings.time_step > 0))
+    filled_settings.time_step = autoTimeStep(templates, settings.material, settings.wall_material, max_speed);
 
-  SimulationSettings settings;
-  settings.material = config.material;
-  settings.wall_material = config.wall_material;
-  settings.gravity = config.gravity;
-  settings.time_step = *filled.time_step;
-  settings.threads = config.threads;
   std::optional<Simulation> simulation;
   try {
-    simulation.emplace(settings);
+    simulation.emplace(filled_settings);
     for (const auto& t : templates) simulation->addShape(t);
     for (std::size_t i = 0; i < config.bodies.size(); ++i) {
       const auto& b = config.bodies[i];
@@ -122,7 +121,7 @@ JobPreparation prepareExplicitJob(const JobConfig& config) {
   }
 
   // The last step ends at or just past the duration; the small allowance keeps 0.01 / 1e-5 at 1000 steps.
-  const double ratio = *filled.duration / *filled.time_step;
+  const double ratio = *config.duration / filled_settings.time_step;
   const long steps = std::max(1L, static_cast<long>(std::ceil(ratio * (1 - 1e-12))));
   result.job.emplace(PreparedJob{std::move(filled), std::move(*simulation), steps, max_speed});
   return result;
@@ -139,7 +138,7 @@ RunSummary runExplicitJob(PreparedJob& job, const std::filesystem::path& out_dir
   }
   TrajectoryWriter trajectory(out_dir / result_file::kTrajectory);
   auto& simulation = job.simulation;
-  const long every = job.config.record.every_steps;
+  const long every = job.config.explicitBodies().record.every_steps;
   simulation.evaluateForces();  // so that fc of the step-0 record is the contact force at the start
   trajectory.write(simulation);
   for (long n = 1; n <= job.steps; ++n) {

@@ -295,7 +295,7 @@ void readRecord(Reader& r, const json& j, const std::string& path, RecordConfig&
 
 // ---- vibrated-packing sections ----
 
-void readParticle(Reader& r, const json& j, const std::string& path, PackingConfig& c) {
+void readParticle(Reader& r, const json& j, const std::string& path, PackingJob& c) {
   if (!r.object(j, path, {"shape", "side", "sides", "radius", "spheres_per_edge", "sphere_radius", "count"})) return;
   ShapeSpec& s = c.particle;
   if (auto v = r.member(j, "count", path, &Reader::integer)) c.count = *v;
@@ -373,9 +373,9 @@ void readRelax(Reader& r, const json& j, const std::string& path, SettleCriterio
   readSettle(r, j, path, c);
 }
 
-void readVibration(Reader& r, const json& j, const std::string& path, PackingConfig& c) {
+void readVibration(Reader& r, const json& j, const std::string& path, PackingJobConfig& c) {
   if (!r.object(j, path, {"axis", "frequency", "amplitude", "gamma", "cycles", "duration", "phases"})) return;
-  VibrationSettings& v = c.vibration;
+  VibrationSettings& v = c.job.vibration;
   if (auto name = r.member(j, "axis", path, &Reader::string)) {
     if (*name == "x") v.axis = VibrationAxis::X;
     else if (*name == "y") v.axis = VibrationAxis::Y;
@@ -384,8 +384,7 @@ void readVibration(Reader& r, const json& j, const std::string& path, PackingCon
     else r.fail(at(path, "axis"), R"(expected one of "x", "y", "z", "xyz")");
   }
   const bool a = j.contains("amplitude"), f = j.contains("frequency"), g = j.contains("gamma");
-  const int given = int(a) + int(f) + int(g);
-  if (given == 3) {
+  if (a && f && g) {
     r.fail(path, "give two of amplitude, frequency and gamma, not all three");
     return;
   }
@@ -393,42 +392,49 @@ void readVibration(Reader& r, const json& j, const std::string& path, PackingCon
   if (auto x = r.member(j, "frequency", path, &Reader::number)) v.frequency = *x;
   if (auto x = r.member(j, "gamma", path, &Reader::number)) v.gamma = *x;
   // Two of the three: those the job gives, completed by the defaults f = 50 Hz, then gamma = 2.
-  c.amplitude_given = a;
-  c.frequency_given = f || given < 2;
-  c.gamma_given = g || given == 0 || (given == 1 && f);
+  c.vibration_input.given = a && (f || !g) ? VibrationGiven::AmplitudeFrequency
+                            : a            ? VibrationGiven::AmplitudeGamma
+                                           : VibrationGiven::FrequencyGamma;
   if (j.contains("cycles") && j.contains("duration")) r.fail(at(path, "duration"), "give cycles or duration, not both");
   if (auto x = r.member(j, "cycles", path, &Reader::number)) v.cycles = *x;
-  if (auto x = r.member(j, "duration", path, &Reader::number)) c.vibration_duration = *x;
+  if (auto x = r.member(j, "duration", path, &Reader::number)) c.vibration_input.duration = *x;
   if (auto x = r.member(j, "phases", path, &Reader::vec3)) v.phases = {x->x(), x->y(), x->z()};
 }
 
-void readPngOutput(Reader& r, const json& j, const std::string& path, PngOutputConfig& png) {
+void readPngOutput(Reader& r, const json& j, const std::string& path, PictureOutput& png) {
   if (!r.object(j, path, {"color_by", "cut", "hide_walls", "width", "height", "snapshots"})) return;
+  render::PackingImageSettings& image = png.image;
   if (auto v = r.member(j, "color_by", path, &Reader::string)) {
-    if (*v == "orientation") png.color_by = PngOutputConfig::ColorBy::Orientation;
-    else if (*v == "cn") png.color_by = PngOutputConfig::ColorBy::Cn;
+    if (const auto coloring = render::imageColoringFromName(*v)) image.color_by = *coloring;
     else r.fail(at(path, "color_by"), R"(expected "orientation" or "cn")");
   }
-  for (auto [key, flag] : {std::pair<const char*, bool*>{"cut", &png.cut}, {"hide_walls", &png.hide_walls},
+  for (auto [key, flag] : {std::pair<const char*, bool*>{"cut", &image.cut}, {"hide_walls", &image.hide_walls},
                            {"snapshots", &png.snapshots}}) {
     if (const auto it = j.find(key); it != j.end()) {
       if (it->is_boolean()) *flag = it->get<bool>();
       else r.fail(at(path, key), "expected true or false");
     }
   }
-  if (auto v = r.member(j, "width", path, &Reader::integer)) png.width = *v;
-  if (auto v = r.member(j, "height", path, &Reader::integer)) png.height = *v;
+  if (auto v = r.member(j, "width", path, &Reader::integer)) image.width = *v;
+  if (auto v = r.member(j, "height", path, &Reader::integer)) image.height = *v;
 }
 
-void readOutput(Reader& r, const json& j, const std::string& path, OutputConfig& o) {
+void readOutput(Reader& r, const json& j, const std::string& path, PackingJobConfig& c) {
   if (!r.object(j, path, {"progress_every", "checkpoint_every", "probe_samples", "snapshots_every_cycles", "png"}))
     return;
-  if (auto v = r.member(j, "progress_every", path, &Reader::integer)) o.progress_every = *v;
+  OutputConfig& o = c.output;
+  if (auto v = r.member(j, "progress_every", path, &Reader::integer)) c.job.progress_every = *v;
   if (auto v = r.member(j, "checkpoint_every", path, &Reader::number)) o.checkpoint_every = *v;
-  if (auto v = r.member(j, "probe_samples", path, &Reader::integer)) o.probe_samples = *v;
+  if (auto v = r.member(j, "probe_samples", path, &Reader::integer)) c.job.probe_samples = *v;
   if (auto v = r.member(j, "snapshots_every_cycles", path, &Reader::integer)) o.snapshots_every_cycles = *v;
   if (const auto it = j.find("png"); it != j.end()) readPngOutput(r, *it, at(path, "png"), o.png);
 }
+
+MassModel& massModelOf(JobConfig& c) {
+  return c.isPackingJob() ? c.packing().job.mass_model : c.explicitBodies().mass_model;
+}
+
+std::uint64_t& seedOf(JobConfig& c) { return c.isPackingJob() ? c.packing().job.seed : c.explicitBodies().seed; }
 
 /// One top-level key of a job and its reader.
 struct Section {
@@ -436,52 +442,81 @@ struct Section {
   void (*read)(Reader&, const json&, const std::string& path, JobConfig&);
 };
 
+/// A section of one kind of job only: read into that kind, or reported as belonging to the other kind.
+template <class Kind, void (*Read)(Reader&, const json&, const std::string&, Kind&)>
+void readFor(Reader& r, const json& j, const std::string& path, JobConfig& c) {
+  if (Kind* kind = std::get_if<Kind>(&c.kind)) Read(r, j, path, *kind);
+  else if constexpr (std::is_same_v<Kind, PackingJobConfig>) r.fail(path, R"(for vibrated-packing jobs; this job lists "bodies")");
+  else if (path == "walls") r.fail(path, R"(walls go with bodies; a vibrated-packing job's walls come from "container")");
+  else if (path == "duration") r.fail(path, R"(for explicit-body jobs; a vibrated-packing job runs its phases (vibration.cycles))");
+  else r.fail(path, R"(for explicit-body jobs, which list "bodies")");
+}
+
 constexpr Section kSections[] = {
     {"version", [](Reader& r, const json& j, const std::string& p, JobConfig&) { (void)r.string(j, p); }},
     {"name", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
        if (auto v = r.string(j, p)) c.name = *v;
      }},
     {"seed", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
-       if (auto v = r.integer(j, p)) c.seed = *v;
+       const auto v = r.integer(j, p);
+       if (v && *v < 0) r.fail(p, "must be >= 0");
+       else if (v) seedOf(c) = static_cast<std::uint64_t>(*v);
      }},
-    {"material", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readMaterial(r, j, p, c.material); }},
-    {"wall_material",
-     [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readMaterial(r, j, p, c.wall_material); }},
+    {"material",
+     [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readMaterial(r, j, p, c.simulation().material); }},
+    {"wall_material", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
+       readMaterial(r, j, p, c.simulation().wall_material);
+     }},
     {"mass_model", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
        const auto v = r.string(j, p);
        if (!v) return;
-       if (*v == "union") c.mass_model = MassModel::Union;
-       else if (*v == "solid") c.mass_model = MassModel::Solid;
+       if (*v == "union") massModelOf(c) = MassModel::Union;
+       else if (*v == "solid") massModelOf(c) = MassModel::Solid;
        else r.fail(p, R"(expected "union" or "solid")");
      }},
     {"gravity", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
-       if (auto v = r.vec3(j, p)) c.gravity = *v;
+       if (auto v = r.vec3(j, p)) c.simulation().gravity = *v;
      }},
     {"time_step", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
-       if (j.is_string() && j.get<std::string>() == "auto") c.time_step.reset();
-       else if (j.is_number()) c.time_step = r.number(j, p);
-       else r.fail(p, R"(expected "auto" or a number of seconds)");
+       // 0 stands for "auto" in the typed job, so a time step given as 0 is refused here.
+       if (j.is_string() && j.get<std::string>() == "auto") c.simulation().time_step = 0;
+       else if (!j.is_number()) r.fail(p, R"(expected "auto" or a number of seconds)");
+       else if (const auto v = r.number(j, p); v && !(*v > 0)) r.fail(p, R"(must be > 0 or "auto")");
+       else if (v) c.simulation().time_step = *v;
      }},
-    {"duration", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { c.duration = r.number(j, p); }},
     {"threads", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
-       if (auto v = r.integer(j, p)) c.threads = *v;
+       if (auto v = r.integer(j, p)) c.simulation().threads = *v;
      }},
-    {"bodies", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
-       c.lists_bodies = true;
+    {"duration", readFor<ExplicitJobConfig, [](Reader& r, const json& j, const std::string& p, ExplicitJobConfig& c) {
+       if (auto v = r.number(j, p)) c.duration = *v;
+     }>},
+    {"bodies", readFor<ExplicitJobConfig, [](Reader& r, const json& j, const std::string& p, ExplicitJobConfig& c) {
        readList(r, j, p, c.bodies, readBody);
-     }},
-    {"walls", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readList(r, j, p, c.walls, readWall); }},
-    {"record", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readRecord(r, j, p, c.record); }},
-    {"initial_overlap_tolerance", [](Reader& r, const json& j, const std::string& p, JobConfig& c) {
+     }>},
+    {"walls", readFor<ExplicitJobConfig, [](Reader& r, const json& j, const std::string& p, ExplicitJobConfig& c) {
+       readList(r, j, p, c.walls, readWall);
+     }>},
+    {"record", readFor<ExplicitJobConfig, [](Reader& r, const json& j, const std::string& p, ExplicitJobConfig& c) {
+       readRecord(r, j, p, c.record);
+     }>},
+    {"initial_overlap_tolerance",
+     readFor<ExplicitJobConfig, [](Reader& r, const json& j, const std::string& p, ExplicitJobConfig& c) {
        if (auto v = r.number(j, p)) c.initial_overlap_tolerance = *v;
-     }},
-    {"particle", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readParticle(r, j, p, c.packing); }},
-    {"container",
-     [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readContainer(r, j, p, c.packing.container); }},
-    {"pour", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readPour(r, j, p, c.packing.pour); }},
-    {"vibration", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readVibration(r, j, p, c.packing); }},
-    {"relax", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readRelax(r, j, p, c.packing.relax); }},
-    {"output", [](Reader& r, const json& j, const std::string& p, JobConfig& c) { readOutput(r, j, p, c.packing.output); }},
+     }>},
+    {"particle", readFor<PackingJobConfig, [](Reader& r, const json& j, const std::string& p, PackingJobConfig& c) {
+       readParticle(r, j, p, c.job);
+     }>},
+    {"container", readFor<PackingJobConfig, [](Reader& r, const json& j, const std::string& p, PackingJobConfig& c) {
+       readContainer(r, j, p, c.job.container);
+     }>},
+    {"pour", readFor<PackingJobConfig, [](Reader& r, const json& j, const std::string& p, PackingJobConfig& c) {
+       readPour(r, j, p, c.job.pour);
+     }>},
+    {"vibration", readFor<PackingJobConfig, readVibration>},
+    {"relax", readFor<PackingJobConfig, [](Reader& r, const json& j, const std::string& p, PackingJobConfig& c) {
+       readRelax(r, j, p, c.job.relax);
+     }>},
+    {"output", readFor<PackingJobConfig, readOutput>},
 };
 
 /// True when `inner` is `outer` or lies inside it (`bodies[0].shape` is inside `bodies[0]` and `bodies`).
@@ -551,13 +586,43 @@ void checkSettle(Checker& c, const SettleCriterion& s, const std::string& path) 
   c.require(s.max_time > 0 && s.max_time >= s.min_time, at(path, "max_time"), "must be > 0 and >= min_time");
 }
 
-void checkPacking(Checker& c, const JobConfig& job) {
-  const PackingConfig& p = job.packing;
+double particleSize(const ShapeSpec& particle) {
+  return particle.type == ShapeSpec::Type::Sphere ? 2 * particle.radius : particle.sides.maxCoeff();
+}
+
+void checkVibration(Checker& c, const PackingJobConfig& p, const Vec3& gravity) {
+  const VibrationSettings& v = p.job.vibration;
+  const VibrationGiven given = p.vibration_input.given;
+  const bool amplitude_given = given != VibrationGiven::FrequencyGamma;
+  const bool frequency_given = given != VibrationGiven::AmplitudeGamma;
+  const bool gamma_given = given != VibrationGiven::AmplitudeFrequency;
+  if (amplitude_given) c.require(v.amplitude > 0, "vibration.amplitude", "must be > 0");
+  if (frequency_given) c.require(v.frequency > 0, "vibration.frequency", "must be > 0");
+  if (gamma_given) c.require(v.gamma > 0, "vibration.gamma", "must be > 0");
+  if (p.vibration_input.duration) c.require(*p.vibration_input.duration > 0, "vibration.duration", "must be > 0");
+  else c.require(v.cycles > 0, "vibration.cycles", "must be > 0");
+  const bool positive = (!amplitude_given || v.amplitude > 0) && (!frequency_given || v.frequency > 0) &&
+                        (!gamma_given || v.gamma > 0);
+  if (positive && gravity.norm() > 0) {
+    // The third of A, f, gamma follows from the two given; a stroke of many particle sizes throws the bed
+    // out of any container, and is always a slip of units (mm for m, or a frequency far too low).
+    VibrationSettings resolved = v;
+    resolveVibration(resolved, gravity.norm(), given);
+    const double a = particleSize(p.job.particle);
+    const std::string blame = amplitude_given ? "vibration.amplitude" : "vibration.frequency";
+    char what[160];
+    std::snprintf(what, sizeof what, "amplitude %.3g m is more than 10 particle sizes (%.3g m)", resolved.amplitude, a);
+    c.require(resolved.amplitude <= 10 * a, blame, what);
+  }
+}
+
+void checkPacking(Checker& c, const PackingJobConfig& packing, const Vec3& gravity) {
+  const PackingJob& p = packing.job;
   checkShape(c, p.particle, "particle");
   c.require(p.count >= 1 && p.count <= 200000, "particle.count", "must lie in [1, 200000]");
-  c.require(job.mass_model != MassModel::Solid || p.particle.type != ShapeSpec::Type::Spheres, "mass_model",
+  c.require(p.mass_model != MassModel::Solid || p.particle.type != ShapeSpec::Type::Spheres, "mass_model",
             R"(a list of spheres has no solid form)");
-  const double a = p.particle.type == ShapeSpec::Type::Sphere ? 2 * p.particle.radius : p.particle.sides.maxCoeff();
+  const double a = particleSize(p.particle);
   const ContainerSpec& box = p.container;
   if (box.type == ContainerSpec::Type::Cylinder) {
     c.require(box.diameter > 2 * a, "container.diameter", "must be more than twice the particle size");
@@ -575,54 +640,23 @@ void checkPacking(Checker& c, const JobConfig& job) {
   c.require(p.pour.drop_speed >= 0, "pour.drop_speed", "must be >= 0");
   checkSettle(c, p.pour.settle, "pour");
   checkSettle(c, p.relax, "relax");
-  const VibrationSettings& v = p.vibration;
-  if (p.amplitude_given) c.require(v.amplitude > 0, "vibration.amplitude", "must be > 0");
-  if (p.frequency_given) c.require(v.frequency > 0, "vibration.frequency", "must be > 0");
-  if (p.gamma_given) c.require(v.gamma > 0, "vibration.gamma", "must be > 0");
-  const int given = int(p.amplitude_given) + int(p.frequency_given) + int(p.gamma_given);
-  if (given == 2 && v.amplitude >= 0 && v.frequency >= 0 && v.gamma >= 0 && job.gravity.norm() > 0) {
-    // The third of A, f, gamma follows from the two given; a stroke of many particle sizes throws the bed
-    // out of any container, and is always a slip of units (mm for m, or a frequency far too low).
-    VibrationSettings resolved = v;
-    resolveVibration(resolved, job.gravity.norm(), p.amplitude_given, p.frequency_given, p.gamma_given);
-    const std::string blame = p.amplitude_given ? "vibration.amplitude" : "vibration.frequency";
-    char what[160];
-    std::snprintf(what, sizeof what, "amplitude %.3g m is more than 10 particle sizes (%.3g m)", resolved.amplitude, a);
-    c.require(resolved.amplitude <= 10 * a, blame, what);
-  }
-  if (p.vibration_duration) c.require(*p.vibration_duration > 0, "vibration.duration", "must be > 0");
-  else c.require(v.cycles > 0, "vibration.cycles", "must be > 0");
-  c.require(job.gravity.norm() > 0, "gravity", "a pour needs gravity");
-  c.require(p.output.progress_every >= 0, "output.progress_every", "must be >= 0 (0: ten records per cycle)");
-  c.require(p.output.checkpoint_every >= 0, "output.checkpoint_every", "must be >= 0");
-  c.require(p.output.probe_samples >= 100, "output.probe_samples", "must be >= 100");
-  c.require(p.output.snapshots_every_cycles >= 0, "output.snapshots_every_cycles",
+  checkVibration(c, packing, gravity);
+  c.require(gravity.norm() > 0, "gravity", "a pour needs gravity");
+  const OutputConfig& o = packing.output;
+  c.require(p.progress_every >= 0, "output.progress_every", "must be >= 0 (0: ten records per cycle)");
+  c.require(o.checkpoint_every >= 0, "output.checkpoint_every", "must be >= 0");
+  c.require(p.probe_samples >= 100, "output.probe_samples", "must be >= 100");
+  c.require(o.snapshots_every_cycles >= 0, "output.snapshots_every_cycles",
             "must be >= 0 (0: only at the end of the pour and at the end)");
-  c.require(p.output.png.width >= 16 && p.output.png.width <= 16384, "output.png.width", "must lie in 16 .. 16384 pixels");
-  c.require(p.output.png.height >= 16 && p.output.png.height <= 16384, "output.png.height",
-            "must lie in 16 .. 16384 pixels");
+  const render::PackingImageSettings& image = o.png.image;
+  c.require(image.width >= 16 && image.width <= 16384, "output.png.width", "must lie in 16 .. 16384 pixels");
+  c.require(image.height >= 16 && image.height <= 16384, "output.png.height", "must lie in 16 .. 16384 pixels");
 }
 
-}  // namespace
-
-std::vector<ConfigError> validateJobConfig(const JobConfig& job) {
-  std::vector<ConfigError> errors;
-  Checker c(errors);
-  checkMaterial(c, job.material, "material");
-  checkMaterial(c, job.wall_material, "wall_material");
-  c.require(job.gravity.allFinite(), "gravity", "expected 3 finite numbers");
-  if (job.time_step) c.require(*job.time_step > 0, "time_step", R"(must be > 0 or "auto")");
-  if (job.isPackingJob()) {
-    c.require(job.walls.empty(), "walls", R"(walls go with bodies; a vibrated-packing job's walls come from "container")");
-    c.require(!job.duration, "duration", R"(for explicit-body jobs; a vibrated-packing job runs its phases (vibration.cycles))");
-    checkPacking(c, job);
-  } else {
-    c.require(!job.bodies.empty() || !job.lists_bodies, "bodies",
-              R"(at least one body is required (leave "bodies" out for a vibrated-packing job))");
-    if (job.duration) c.require(*job.duration > 0, "duration", "must be > 0");
-    else c.require(false, "duration", "required when bodies are given");
-  }
-  c.require(job.threads >= 0, "threads", "must be >= 0 (0: all cores)");
+void checkExplicit(Checker& c, const ExplicitJobConfig& job) {
+  c.require(!job.bodies.empty(), "bodies", R"(at least one body is required (leave "bodies" out for a vibrated-packing job))");
+  if (job.duration) c.require(*job.duration > 0, "duration", "must be > 0");
+  else c.require(false, "duration", "required when bodies are given");
   c.require(job.record.every_steps >= 1, "record.every_steps", "must be >= 1");
   c.require(job.initial_overlap_tolerance >= 0, "initial_overlap_tolerance", "must be >= 0");
   for (std::size_t i = 0; i < job.bodies.size(); ++i) {
@@ -650,6 +684,21 @@ std::vector<ConfigError> validateJobConfig(const JobConfig& job) {
     c.require(w.motion.frequency >= 0, at(mpath, "frequency"), "must be >= 0");
     c.require(std::isfinite(w.motion.phase), at(mpath, "phase"), "expected a finite number");
   }
+}
+
+}  // namespace
+
+std::vector<ConfigError> validateJobConfig(const JobConfig& job) {
+  std::vector<ConfigError> errors;
+  Checker c(errors);
+  const SimulationSettings& sim = job.simulation();
+  checkMaterial(c, sim.material, "material");
+  checkMaterial(c, sim.wall_material, "wall_material");
+  c.require(sim.gravity.allFinite(), "gravity", "expected 3 finite numbers");
+  c.require(sim.time_step == 0 || sim.time_step > 0, "time_step", R"(must be > 0 or "auto")");
+  if (job.isPackingJob()) checkPacking(c, job.packing(), sim.gravity);
+  else checkExplicit(c, job.explicitBodies());
+  c.require(sim.threads >= 0, "threads", "must be >= 0 (0: all cores)");
   return errors;
 }
 
@@ -660,15 +709,12 @@ JobParse parseJobConfig(const json& job) {
     r.fail("", "expected a JSON object");
     return result;
   }
+  if (job.contains("bodies")) result.config.kind = ExplicitJobConfig{};
   for (const auto& item : job.items()) {
     const auto* section = std::find_if(std::begin(kSections), std::end(kSections),
                                        [&](const Section& s) { return s.key == item.key(); });
     if (section == std::end(kSections)) r.fail(item.key(), "unknown field");
     else section->read(r, item.value(), item.key(), result.config);
-  }
-  if (job.contains("bodies")) {
-    for (const char* key : {"particle", "container", "pour", "vibration", "relax", "output"})
-      if (job.contains(key)) r.fail(key, R"(for vibrated-packing jobs; this job lists "bodies")");
   }
   // Range checks on what was read; a field that could not be read has its error already, so checks on it
   // (or on what lies inside it) would only repeat that.
@@ -677,6 +723,13 @@ JobParse parseJobConfig(const json& job) {
       return within(e.field, path) || within(path, e.field);
     });
     if (!covered) result.errors.push_back(std::move(e));
+  }
+  if (result.ok() && result.config.isPackingJob()) {
+    // The typed job carries its vibration complete: all of A, f and gamma, and the cycles.
+    PackingJobConfig& p = result.config.packing();
+    VibrationSettings& v = p.job.vibration;
+    resolveVibration(v, p.job.simulation.gravity.norm(), p.vibration_input.given);
+    if (p.vibration_input.duration) v.cycles = *p.vibration_input.duration * v.frequency;
   }
   return result;
 }
@@ -753,29 +806,6 @@ json toJson(const Material& m) {
   return j;
 }
 
-bool sameMaterial(const Material& a, const Material& b) {
-  return a.density == b.density && a.youngs_modulus == b.youngs_modulus && a.poisson_ratio == b.poisson_ratio &&
-         a.sliding_friction == b.sliding_friction && a.rolling_friction == b.rolling_friction &&
-         a.damping_normal == b.damping_normal && a.damping_tangential == b.damping_tangential &&
-         a.restitution == b.restitution;
-}
-
-bool sameShape(const ShapeSpec& a, const ShapeSpec& b) {
-  return a.type == b.type && a.radius == b.radius && a.sides == b.sides && a.spheres_per_edge == b.spheres_per_edge &&
-         a.sphere_radius == b.sphere_radius && a.centres == b.centres && a.radii == b.radii;
-}
-
-bool sameWall(const PlaneWall& a, const PlaneWall& b) {
-  return a.point == b.point && a.normal == b.normal && a.motion.axis == b.motion.axis &&
-         a.motion.amplitude == b.motion.amplitude && a.motion.frequency == b.motion.frequency &&
-         a.motion.phase == b.motion.phase;
-}
-
-bool sameBody(const BodyConfig& a, const BodyConfig& b) {
-  return sameShape(a.shape, b.shape) && a.position == b.position && a.orientation.coeffs() == b.orientation.coeffs() &&
-         a.velocity == b.velocity && a.angular_velocity == b.angular_velocity;
-}
-
 }  // namespace
 
 json toJson(const ShapeSpec& s) {
@@ -818,7 +848,8 @@ json settleJson(const SettleCriterion& c) {
 }
 
 /// The vibrated-packing sections of a job.
-json packingJson(const PackingConfig& p) {
+json packingJson(const PackingJobConfig& config) {
+  const PackingJob& p = config.job;
   json particle = toJson(p.particle);
   particle["shape"] = particle["type"];
   particle.erase("type");
@@ -835,57 +866,35 @@ json packingJson(const PackingConfig& p) {
   pour["floor_gap"] = p.pour.floor_gap;
   pour["drop_speed"] = p.pour.drop_speed;
   const VibrationSettings& v = p.vibration;
+  const VibrationGiven given = config.vibration_input.given;
   json vibration = {{"axis", axisName(v.axis)}, {"phases", {v.phases[0], v.phases[1], v.phases[2]}}};
-  if (p.amplitude_given) vibration["amplitude"] = v.amplitude;
-  if (p.frequency_given) vibration["frequency"] = v.frequency;
-  if (p.gamma_given) vibration["gamma"] = v.gamma;
-  if (p.vibration_duration) vibration["duration"] = *p.vibration_duration;
+  if (given != VibrationGiven::FrequencyGamma) vibration["amplitude"] = v.amplitude;
+  if (given != VibrationGiven::AmplitudeGamma) vibration["frequency"] = v.frequency;
+  if (given != VibrationGiven::AmplitudeFrequency) vibration["gamma"] = v.gamma;
+  if (config.vibration_input.duration) vibration["duration"] = *config.vibration_input.duration;
   else vibration["cycles"] = v.cycles;
+  const OutputConfig& o = config.output;
+  const render::PackingImageSettings& image = o.png.image;
   return {{"particle", particle},
           {"container", container},
           {"pour", pour},
           {"vibration", vibration},
           {"relax", settleJson(p.relax)},
           {"output",
-           {{"progress_every", p.output.progress_every},
-            {"checkpoint_every", p.output.checkpoint_every},
-            {"probe_samples", p.output.probe_samples},
-            {"snapshots_every_cycles", p.output.snapshots_every_cycles},
+           {{"progress_every", p.progress_every},
+            {"checkpoint_every", o.checkpoint_every},
+            {"probe_samples", p.probe_samples},
+            {"snapshots_every_cycles", o.snapshots_every_cycles},
             {"png",
-             {{"color_by", p.output.png.color_by == PngOutputConfig::ColorBy::Cn ? "cn" : "orientation"},
-              {"cut", p.output.png.cut},
-              {"hide_walls", p.output.png.hide_walls},
-              {"width", p.output.png.width},
-              {"height", p.output.png.height},
-              {"snapshots", p.output.png.snapshots}}}}}};
+             {{"color_by", render::imageColoringName(image.color_by)},
+              {"cut", image.cut},
+              {"hide_walls", image.hide_walls},
+              {"width", image.width},
+              {"height", image.height},
+              {"snapshots", o.png.snapshots}}}}}};
 }
 
-}  // namespace
-
-PackingJob toPackingJob(const JobConfig& job) {
-  const PackingConfig& p = job.packing;
-  PackingJob out;
-  out.particle = p.particle;
-  out.mass_model = job.mass_model;
-  out.count = p.count;
-  out.container = p.container;
-  out.pour = p.pour;
-  out.vibration = p.vibration;
-  resolveVibration(out.vibration, job.gravity.norm(), p.amplitude_given, p.frequency_given, p.gamma_given);
-  if (p.vibration_duration) out.vibration.cycles = *p.vibration_duration * out.vibration.frequency;
-  out.relax = p.relax;
-  out.simulation.material = job.material;
-  out.simulation.wall_material = job.wall_material;
-  out.simulation.gravity = job.gravity;
-  out.simulation.time_step = job.time_step.value_or(0.0);
-  out.simulation.threads = job.threads;
-  out.seed = static_cast<std::uint64_t>(job.seed);
-  out.progress_every = p.output.progress_every;
-  out.probe_samples = p.output.probe_samples;
-  return out;
-}
-
-json toJson(const JobConfig& job) {
+json explicitJson(const ExplicitJobConfig& job) {
   json bodies = json::array();
   for (const auto& b : job.bodies) {
     const auto& q = b.orientation;
@@ -906,25 +915,47 @@ json toJson(const JobConfig& job) {
                        {"frequency", w.motion.frequency},
                        {"phase", w.motion.phase}}}});
   }
+  json j = {{"bodies", bodies},
+            {"walls", walls},
+            {"record", {{"every_steps", job.record.every_steps}}},
+            {"initial_overlap_tolerance", job.initial_overlap_tolerance}};
+  if (job.duration) j["duration"] = *job.duration;
+  return j;
+}
+
+}  // namespace
+
+PackingJobConfig::PackingJobConfig() {
+  job.particle.type = ShapeSpec::Type::Cube;
+  job.particle.sides = Vec3::Constant(0.01);
+  job.particle.spheres_per_edge = 4;
+  job.particle.sphere_radius = defaultSphereRadius(job.particle);
+  job.simulation.time_step = 0;  // "auto"
+  resolveVibration(job.vibration, job.simulation.gravity.norm(), vibration_input.given);
+}
+
+SimulationSettings& JobConfig::simulation() {
+  return isPackingJob() ? packing().job.simulation : explicitBodies().simulation;
+}
+
+const SimulationSettings& JobConfig::simulation() const {
+  return isPackingJob() ? packing().job.simulation : explicitBodies().simulation;
+}
+
+json toJson(const JobConfig& job) {
+  const SimulationSettings& sim = job.simulation();
+  const bool packing = job.isPackingJob();
   json j = {{"version", cubepackVersion()},
             {"name", job.name},
-            {"seed", job.seed},
-            {"material", toJson(job.material)},
-            {"wall_material", toJson(job.wall_material)},
-            {"mass_model", massModelName(job.mass_model)},
-            {"gravity", toJson(job.gravity)},
-            {"threads", job.threads}};
-  if (job.isPackingJob()) {
-    j.update(packingJson(job.packing));
-  } else {
-    j["bodies"] = bodies;
-    j["walls"] = walls;
-    j["record"] = {{"every_steps", job.record.every_steps}};
-    j["initial_overlap_tolerance"] = job.initial_overlap_tolerance;
-  }
-  if (job.time_step) j["time_step"] = *job.time_step;
+            {"seed", packing ? job.packing().job.seed : job.explicitBodies().seed},
+            {"material", toJson(sim.material)},
+            {"wall_material", toJson(sim.wall_material)},
+            {"mass_model", massModelName(packing ? job.packing().job.mass_model : job.explicitBodies().mass_model)},
+            {"gravity", toJson(sim.gravity)},
+            {"threads", sim.threads}};
+  j.update(packing ? packingJson(job.packing()) : explicitJson(job.explicitBodies()));
+  if (sim.time_step > 0) j["time_step"] = sim.time_step;
   else j["time_step"] = "auto";
-  if (job.duration) j["duration"] = *job.duration;
   return j;
 }
 
@@ -972,22 +1003,8 @@ std::string toJsonText(const JobConfig& job) {
   return out + "\n";
 }
 
-bool operator==(const JobConfig& a, const JobConfig& b) {
-  return a.name == b.name && a.seed == b.seed && sameMaterial(a.material, b.material) &&
-         sameMaterial(a.wall_material, b.wall_material) && a.mass_model == b.mass_model && a.gravity == b.gravity &&
-         a.time_step == b.time_step && a.duration == b.duration && a.threads == b.threads &&
-         std::equal(a.bodies.begin(), a.bodies.end(), b.bodies.begin(), b.bodies.end(), sameBody) &&
-         std::equal(a.walls.begin(), a.walls.end(), b.walls.begin(), b.walls.end(), sameWall) &&
-         a.record.every_steps == b.record.every_steps && a.initial_overlap_tolerance == b.initial_overlap_tolerance &&
-         a.lists_bodies == b.lists_bodies && packingJson(a.packing) == packingJson(b.packing);
-}
-
-double defaultSphereRadius(const ShapeSpec& shape) {
-  // For a cube the spacing s = (a - 2r)/(n - 1) is then n r/(n - 1): neighbours overlap for n > 2 and touch
-  // for n = 2, so a face has no gaps another body's spheres can sink into. A quarter of the shortest edge at
-  // most, so that a long cuboid keeps flat faces (it needs enough spheres along its long edge to close them).
-  return std::min(shape.sides.maxCoeff() / (shape.spheres_per_edge + 2), shape.sides.minCoeff() / 4);
-}
+// Every field of a job is in its JSON form, each number exactly, so two jobs are equal when their forms are.
+bool operator==(const JobConfig& a, const JobConfig& b) { return toJson(a) == toJson(b); }
 
 std::string_view massModelName(MassModel model) { return model == MassModel::Solid ? "solid" : "union"; }
 

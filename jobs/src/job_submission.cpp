@@ -1,7 +1,6 @@
 #include "cubepack/jobs/job_submission.hpp"
 
 #include <cstdio>
-#include <stdexcept>
 
 namespace cubepack {
 
@@ -15,6 +14,28 @@ std::string seconds(double s) {
 
 }  // namespace
 
+std::vector<ConfigError> checkJobLimits(const PackingJobConfig& config, const SubmissionLimits& limits) {
+  std::vector<ConfigError> errors;
+  const PackingJob& p = config.job;
+  if (p.count > limits.max_particles)
+    errors.push_back({"particle.count", std::to_string(p.count) + " particles are more than this server's limit of " +
+                                            std::to_string(limits.max_particles) + " (--max-particles)"});
+  const double vibration = p.vibration.duration();
+  const double pour = p.pour.settle.max_time, relax = p.relax.max_time;
+  const double total = pour + vibration + relax;
+  if (!(total <= limits.max_simulated_time)) {
+    // Name the part that contributes most, so the fix is obvious.
+    const char* field = vibration >= pour && vibration >= relax ? "vibration.cycles"
+                        : pour >= relax                         ? "pour.max_time"
+                                                                : "relax.max_time";
+    errors.push_back({field, "the protocol may run " + seconds(total) +
+                                 " of simulated time (pour.max_time + vibration + relax.max_time), more than "
+                                 "this server's limit of " +
+                                 seconds(limits.max_simulated_time) + " (--max-simulated-time)"});
+  }
+  return errors;
+}
+
 Submission checkSubmission(std::string_view body, const SubmissionLimits& limits) {
   Submission out;
   JobParse parse = parseJobConfigText(body);
@@ -26,30 +47,7 @@ Submission checkSubmission(std::string_view body, const SubmissionLimits& limits
     out.errors.push_back({"bodies", "the server runs vibrated-packing jobs only; run explicit-body jobs with cubepack run"});
     return out;
   }
-  PackingJob job;
-  try {
-    job = toPackingJob(parse.config);  // as `cubepack validate`: the vibration's two given of A, f, gamma
-  } catch (const std::invalid_argument& e) {
-    out.errors.push_back({"vibration", e.what()});
-    return out;
-  }
-  const PackingConfig& p = parse.config.packing;
-  if (p.count > limits.max_particles)
-    out.errors.push_back({"particle.count", std::to_string(p.count) + " particles are more than this server's limit of " +
-                                                std::to_string(limits.max_particles) + " (--max-particles)"});
-  const double vibration = job.vibration.cycles / job.vibration.frequency;
-  const double pour = p.pour.settle.max_time, relax = p.relax.max_time;
-  const double total = pour + vibration + relax;
-  if (!(total <= limits.max_simulated_time)) {
-    // Name the part that contributes most, so the fix is obvious.
-    const char* field = vibration >= pour && vibration >= relax ? "vibration.cycles"
-                        : pour >= relax                         ? "pour.max_time"
-                                                                : "relax.max_time";
-    out.errors.push_back({field, "the protocol may run " + seconds(total) +
-                                     " of simulated time (pour.max_time + vibration + relax.max_time), more than "
-                                     "this server's limit of " +
-                                     seconds(limits.max_simulated_time) + " (--max-simulated-time)"});
-  }
+  out.errors = checkJobLimits(parse.config.packing(), limits);
   out.document = toJson(parse.config);
   out.config = std::move(parse.config);
   return out;

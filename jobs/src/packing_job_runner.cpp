@@ -10,7 +10,7 @@
 #include "cubepack/jobs/job_config.hpp"
 #include "cubepack/io/result_file.hpp"
 #include "cubepack/io/series_csv.hpp"
-#include "cubepack/io/summary_json.hpp"
+#include "cubepack/jobs/summary_json.hpp"
 #include "cubepack/jobs/result_files.hpp"
 
 namespace cubepack {
@@ -35,22 +35,23 @@ analysis::AnalysisSettings jobAnalysisSettings(const PackingJob& job) {
   return settings;
 }
 
-PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job_document,
-                                const PackingRunOptions& options) {
+PackingRunOutcome runPackingJob(const JobConfig& config, const PackingRunOptions& options) {
+  const PackingJobConfig& packing_config = config.packing();
+  const OutputConfig& output = packing_config.output;
   std::filesystem::create_directories(options.out);
   const auto checkpoint_path = options.out / result_file::kCheckpoint;
   const auto loose_path = options.out / result_file::kLoose;
   const auto started = Clock::now();
 
-  VibratedPacking packing(job);
-  nlohmann::json document = job_document;
+  VibratedPacking packing(packing_config.job);
+  nlohmann::json document = toJson(config);
   document["time_step"] = packing.job().simulation.time_step;  // "auto" resolved
   const std::string job_json = document.dump(2) + "\n";
   std::vector<ProgressRecord> series;
   double wall_before = 0;  // wall time of earlier sessions of a resumed job (s)
   std::optional<analysis::PackingAnalysis> loose;
   const analysis::AnalysisSettings settings = jobAnalysisSettings(packing.job());
-  PackingSnapshots snapshots(options.out, document.value("name", "job"), options.output,
+  PackingSnapshots snapshots(options.out, config.name, output,
                              packing.job().vibration.frequency);
 
   if (options.resume) {
@@ -118,7 +119,7 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
     }
     if (snapshots.due(previous, record, packing.protocolState().vibration_start))
       snapshots.write(packing.snapshot(), record);
-    const double every = options.output.checkpoint_every;
+    const double every = output.checkpoint_every;
     if (every > 0 && std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= every) {
       checkpoint();
       last_checkpoint = Clock::now();
@@ -136,21 +137,19 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
   const Throughput rate =
       throughput(final_state, steps - first_step, std::chrono::duration<double>(Clock::now() - started).count());
 
-  SummaryInputs inputs;
-  inputs.job_name = document.value("name", "job");
-  inputs.loose = *loose;
-  inputs.final_packing = final_packing;
-  inputs.series = series;
-  inputs.wall_time = wall;
-  inputs.steps = steps;
-  inputs.element_sphere_steps_per_s = rate.element_sphere_steps_per_s;
-  inputs.body_steps_per_s = rate.body_steps_per_s;
-  inputs.max_overlap = packing.simulation().stats().max_overlap;
-  inputs.max_overlap_fraction_of_a = inputs.max_overlap / final_packing.length_scale;
-  inputs.time_step = packing.job().simulation.time_step;
-  inputs.settle_timed_out = packing.protocolState().settle_timed_out;
-  const nlohmann::json summary = summaryJson(inputs);
-  writeText(options.out / result_file::kSummary, summary.dump(2) + "\n");
+  PackingResult outcome;
+  outcome.loose = *loose;
+  outcome.final_packing = final_packing;
+  outcome.series = series;
+  outcome.wall_time = wall;
+  outcome.steps = steps;
+  outcome.element_sphere_steps_per_s = rate.element_sphere_steps_per_s;
+  outcome.body_steps_per_s = rate.body_steps_per_s;
+  outcome.max_overlap = packing.simulation().stats().max_overlap;
+  outcome.max_overlap_fraction_of_a = outcome.max_overlap / final_packing.length_scale;
+  outcome.time_step = packing.job().simulation.time_step;
+  outcome.settle_timed_out = packing.protocolState().settle_timed_out;
+  writeText(options.out / result_file::kSummary, summaryJson(config.name, outcome).dump(2) + "\n");
 
   ResultFile result;
   result.job_json = job_json;
@@ -159,7 +158,7 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
   result.checkpoint = Checkpoint{job_json, packing.protocolState(), packing.simulation().dynamicState(), series, runnerState()};
   writeResultFile(options.out / result_file::kResult, result, ResultAnalyses{final_packing, loose});
   snapshots.writeFinal(final_state, series, *loose, final_packing);
-  return {true, summary};
+  return {true, std::move(outcome)};
 }
 
 }  // namespace cubepack

@@ -13,19 +13,10 @@ namespace cubepack {
 
 namespace {
 
-render::PackingImageSettings imageSettings(const PngOutputConfig& png, render::ImageColoring coloring) {
-  render::PackingImageSettings s;
+render::PackingImageSettings colouredBy(const PictureOutput& png, render::ImageColoring coloring) {
+  render::PackingImageSettings s = png.image;
   s.color_by = coloring;
-  s.cut = png.cut;
-  s.hide_walls = png.hide_walls;
-  s.width = png.width;
-  s.height = png.height;
   return s;
-}
-
-render::ImageColoring configured(const PngOutputConfig& png) {
-  return png.color_by == PngOutputConfig::ColorBy::Cn ? render::ImageColoring::Coordination
-                                                      : render::ImageColoring::Orientation;
 }
 
 }  // namespace
@@ -58,7 +49,7 @@ void PackingSnapshots::write(const Snapshot& state, const ProgressRecord& record
   render::writePackingVtu(folder_ / result_file::snapshotName(index, "vtu"), state, frame);
   if (output_.png.snapshots)
     render::writeBytes(folder_ / result_file::snapshotName(index, "png"),
-                       render::packingPng(state, frame, imageSettings(output_.png, configured(output_.png))));
+                       render::packingPng(state, frame, output_.png.image));
   entries_.push_back({record.time, result_file::snapshotName(index, "vtu")});
   render::writePvd(folder_ / result_file::kPvd, entries_);
 }
@@ -74,19 +65,19 @@ void PackingSnapshots::writeFinal(const Snapshot& state, const std::vector<Progr
   render::writePackingVtu(folder_ / result_file::kVtu, state, frame);
 
   const auto orientation =
-      render::packingPng(state, frame, imageSettings(output_.png, render::ImageColoring::Orientation));
-  const auto cn = render::packingPng(state, frame, imageSettings(output_.png, render::ImageColoring::Coordination));
+      render::packingPng(state, frame, colouredBy(output_.png, render::ImageColoring::Orientation));
+  const auto cn = render::packingPng(state, frame, colouredBy(output_.png, render::ImageColoring::Coordination));
   render::writeBytes(folder_ / result_file::kOrientationPicture, orientation);
   render::writeBytes(folder_ / result_file::kCnPicture, cn);
   render::writeBytes(folder_ / result_file::kPicture,
-                     configured(output_.png) == render::ImageColoring::Coordination ? cn : orientation);
+                     output_.png.image.color_by == render::ImageColoring::Coordination ? cn : orientation);
 
   render::DensityPlotSettings plot;
   plot.name = name_;
   plot.loose_density = loose.density.solid;
   plot.final_density = final_packing.density.solid;
-  plot.width = output_.png.width;
-  plot.height = output_.png.height;
+  plot.width = output_.png.image.width;
+  plot.height = output_.png.image.height;
   render::writeBytes(folder_ / result_file::kDensityPlot, render::densityPlotPng(series, plot));
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "cubepack/jobs/packing_job_runner.hpp"
 #include "cubepack/jobs/job_config.hpp"
@@ -154,16 +155,14 @@ void JobQueue::runOne(const std::string& id) {
     JobParse parse = parseJobConfig(nlohmann::json::parse(record->job_json));
     if (!parse.ok()) return fail("the stored job no longer reads: " + toString(parse.errors.front()));
     JobConfig config = std::move(parse.config);
-    config.threads = threadsFor(config.threads);
-    const PackingJob job = toPackingJob(config);
+    config.simulation().threads = threadsFor(config.simulation().threads);
     const auto folder = settings_.jobs_dir / id;
     const bool resume = std::filesystem::exists(folder / result_file::kCheckpoint);
 
     store_.setStatus(id, JobStatus::Running);
-    log_.write("job", {{"id", id}, {"status", "running"}, {"resume", resume}, {"threads", config.threads}});
+    log_.write("job", {{"id", id}, {"status", "running"}, {"resume", resume}, {"threads", config.simulation().threads}});
     const auto channel = hub_.open(id);
-    ProgressTracker tracker(config.packing.pour.settle.min_time, job.vibration.cycles / job.vibration.frequency,
-                            config.packing.relax.min_time);
+    ProgressTracker tracker(config.packing().job);
     long seq = 0;
     auto last_saved = Clock::now() - kProgressSaveInterval;
     std::optional<std::string> saved_phase;
@@ -171,7 +170,6 @@ void JobQueue::runOne(const std::string& id) {
     PackingRunOptions run;
     run.out = folder;
     run.resume = resume;
-    run.output = config.packing.output;
     run.on_progress = [&](const ProgressRecord& r, bool) {
       tracker.add(r);
       channel->publish(seq, progressRecordJson(r, seq).dump());
@@ -189,12 +187,12 @@ void JobQueue::runOne(const std::string& id) {
     };
     run.stop_requested = [&] { return state->cancel || stopping_; };
 
-    const PackingRunOutcome outcome = runPackingJob(job, toJson(config), run);
+    const PackingRunOutcome outcome = runPackingJob(config, run);
     JobProgress final_progress = tracker.progress();
     if (outcome.finished) {
       final_progress.fraction = 1;
-      const auto& loose = outcome.summary["loose_density"]["solid"];
-      if (loose.is_number()) final_progress.loose_density = loose.get<double>();
+      const double loose = outcome.result->loose.density.solid;
+      if (std::isfinite(loose)) final_progress.loose_density = loose;
       store_.setProgress(id, final_progress);
       store_.setStatus(id, JobStatus::Done);
       hub_.close(id, "done");

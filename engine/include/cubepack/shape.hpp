@@ -25,6 +25,12 @@ struct ShapeSpec {
   std::vector<double> radii;     ///< element sphere radii (m), Type::Spheres
 };
 
+/// The default element sphere radius of a cube or cuboid with n spheres along its longest edge L:
+/// min(L/(n + 2), shortest edge/4), which is a/6 for the default cube, n = 4 (m). For a cube the spacing
+/// s = (a - 2r)/(n - 1) is then n r/(n - 1): neighbours overlap for n > 2 and touch for n = 2, so a face has no
+/// gaps another body's spheres can sink into; a long cuboid keeps flat faces.
+[[nodiscard]] double defaultSphereRadius(const ShapeSpec& spec);
+
 /// Mass properties of a template with their numerical error (zero for closed forms).
 struct MassProperties {
   double volume = 0;            ///< volume (m^3)

@@ -30,6 +30,9 @@ struct PourSettings {
 
 enum class VibrationAxis { X, Y, Z, XYZ };
 
+/// Which two of amplitude A, frequency f and intensity gamma = A (2 pi f)^2 / g a job gives; the third follows.
+enum class VibrationGiven { FrequencyGamma, AmplitudeFrequency, AmplitudeGamma };
+
 struct VibrationSettings {
   VibrationAxis axis = VibrationAxis::Z;
   double frequency = 50;         ///< f (Hz)
@@ -37,6 +40,9 @@ struct VibrationSettings {
   double gamma = 2;              ///< intensity A (2 pi f)^2 / g (-)
   double cycles = 100;           ///< vibration time in periods 1/f (-)
   std::array<double, 3> phases{0, 2.0943951023931953, 4.1887902047863905};  ///< of x, y, z for XYZ (rad)
+
+  /// How long the container moves: cycles / f (s).
+  [[nodiscard]] double duration() const { return cycles / frequency; }
 };
 
 struct PackingJob {
@@ -113,8 +119,9 @@ class VibratedPacking {
   double length_scale_ = 0;
 };
 
-/// Fill in the third of amplitude, frequency and gamma (given two) and check them; throws std::invalid_argument.
-void resolveVibration(VibrationSettings& v, double g, bool amplitude_given, bool frequency_given, bool gamma_given);
+/// Fill in the third of amplitude, frequency and gamma from the two `given`, for gravity g (m/s^2). The job's
+/// validation has checked that the two given are > 0 and g > 0.
+void resolveVibration(VibrationSettings& v, double g, VibrationGiven given);
 
 /// The largest speed a pour and vibration reach, for the automatic time step (m/s).
 [[nodiscard]] double pourMaxSpeed(const PackingJob& job, double insertion_height);

@@ -31,7 +31,7 @@ struct JobPreparation {
 /// The speed the automatic time step must resolve (m/s): the fastest body, |v| + |w| times its bounding
 /// radius, plus the speed gained falling the largest height a body can fall (to the lowest body, or to the
 /// nearest upward-facing wall below it), plus the fastest wall; at least 0.1 m/s.
-[[nodiscard]] double expectedMaxSpeed(const JobConfig& config, const std::vector<double>& bounding_radius);
+[[nodiscard]] double expectedMaxSpeed(const ExplicitJobConfig& config, const std::vector<double>& bounding_radius);
 
 struct RunSummary {
   long steps = 0;        ///< steps taken

@@ -1,20 +1,24 @@
 #pragma once
-// A job as its JSON file gives it, read into typed structs with every default filled in, and written back.
+// A job as its JSON file gives it, read into one typed job with every default filled in, and written back.
 //
 // Two kinds of job (docs/architecture.md, "A job"): a vibrated-packing job (sections particle, container, pour,
 // vibration, relax, output), and an explicit-body job, which lists bodies and walls and runs for a duration,
-// recording trajectory.csv. A job that lists bodies is an explicit-body job. Each top-level section has its
-// own reader in job_config.cpp, so a new section is one more reader and one more entry in the table.
+// recording trajectory.csv. A job that has a "bodies" key is an explicit-body job. Each kind holds the engine's
+// own types (PackingJob, SimulationSettings, ShapeSpec, ...), filled once by the parser; every rule a user can
+// break is checked here, with the path of the field, so the engine only asserts its invariants.
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
-#include "cubepack/material.hpp"
+#include "cubepack/render/packing_image.hpp"
 #include "cubepack/shape.hpp"
+#include "cubepack/simulation.hpp"
 #include "cubepack/types.hpp"
 #include "cubepack/vibrated_packing.hpp"
 #include "cubepack/wall.hpp"
@@ -35,67 +39,64 @@ struct RecordConfig {
   int every_steps = 100;  ///< one record every this many steps, plus step 0 and the last step (-)
 };
 
-/// The pictures of a vibrated-packing job: packing.png and, when asked, one per snapshot.
-struct PngOutputConfig {
-  enum class ColorBy { Orientation, Cn };
-  ColorBy color_by = ColorBy::Orientation;  ///< packing.png coloured by orientation (IPF) or coordination number
-  bool cut = false;               ///< leave out the half of the bed nearer the viewer, showing the interior
-  bool hide_walls = false;        ///< draw the floor only
-  int width = 1280;               ///< (pixels)
-  int height = 960;               ///< (pixels)
+/// The pictures of a vibrated-packing job: packing.png as `image` says, packing_orientation.png and
+/// packing_cn.png of the same size, and, when asked, one per snapshot.
+struct PictureOutput {
+  render::PackingImageSettings image;
   bool snapshots = false;         ///< also packing_NNNN.png beside each snapshot packing_NNNN.vtu
 };
 
-/// What a vibrated-packing job writes besides its results.
+/// What a vibrated-packing job writes besides its results. (How often it records progress, and how many
+/// points a record samples, are the protocol's: PackingJob::progress_every and probe_samples.)
 struct OutputConfig {
-  long progress_every = 0;        ///< steps between progress records (-); 0: ten per vibration cycle
   double checkpoint_every = 120;  ///< wall time between checkpoints (s); 0: only when stopped
-  long probe_samples = 20000;     ///< density sample points of a progress record (-)
   int snapshots_every_cycles = 10;  ///< vibration cycles between snapshots packing_NNNN.vtu (-); 0: only at the
                                     ///< end of the pour and at the end
-  PngOutputConfig png;
+  PictureOutput png;
 };
 
-/// The vibrated-packing part of a job (docs/physics.md §4-5).
-struct PackingConfig {
-  ShapeSpec particle;                  ///< shape; default a cube of 10 mm, 4 spheres per edge, r = a/6
-  int count = 500;                     ///< particles (-)
-  ContainerSpec container;             ///< default a 0.1 m x 0.1 m box
-  PourSettings pour;
-  VibrationSettings vibration;         ///< amplitude, frequency and gamma all filled in
-  bool amplitude_given = false;        ///< which two of amplitude, frequency, gamma the job gave (the third follows)
-  bool frequency_given = true;
-  bool gamma_given = true;
-  std::optional<double> vibration_duration;  ///< (s); when given, it sets the cycles
-  SettleCriterion relax{1e-6, 0.1, 20};
+/// How the job file gave its vibration, so job.json says it the same way: which two of amplitude, frequency
+/// and gamma, and whether its length was a number of cycles or a duration (s).
+struct VibrationInput {
+  VibrationGiven given = VibrationGiven::FrequencyGamma;
+  std::optional<double> duration;  ///< (s); when given, it set PackingJob::vibration.cycles
+};
+
+/// A vibrated-packing job (docs/physics.md §4-5): the engine's job, its vibration complete (A, f, gamma and
+/// cycles all filled in), its time step 0 for "auto".
+struct PackingJobConfig {
+  PackingJob job;
+  VibrationInput vibration_input;
   OutputConfig output;
-  PackingConfig() {
-    particle.type = ShapeSpec::Type::Cube;
-    particle.sides = Vec3::Constant(0.01);
-    particle.spheres_per_edge = 4;
-    particle.sphere_radius = 0.01 / 6;
-  }
+  PackingJobConfig();
+};
+
+/// An explicit-body job: bodies and plane walls, run for `duration`.
+struct ExplicitJobConfig {
+  SimulationSettings simulation;            ///< materials, gravity, threads; time_step 0 for "auto"
+  MassModel mass_model = MassModel::Union;
+  std::uint64_t seed = 1;                   ///< (-)
+  std::vector<BodyConfig> bodies;           ///< at least one
+  std::vector<PlaneWall> walls;             ///< normals of unit length
+  RecordConfig record;                      ///< trajectory recording
+  std::optional<double> duration;           ///< simulated time (s); required
+  double initial_overlap_tolerance = 0.01;  ///< largest overlap allowed at the start, fraction of the smaller element radius (-)
+  ExplicitJobConfig() { simulation.time_step = 0; }
 };
 
 /// A job: every field has its default, so a job file names only what it changes. Units are SI.
 struct JobConfig {
   std::string name = "job";                 ///< used in the default output folder name
-  int seed = 1;                             ///< random seed (-)
-  Material material;                        ///< particle material
-  Material wall_material;                   ///< wall material
-  MassModel mass_model = MassModel::Union;  ///< "union" or "solid"
-  Vec3 gravity{0, 0, -9.81};                ///< (m/s^2)
-  std::optional<double> time_step;          ///< (s); empty: "auto", chosen by the engine from the shapes
-  std::optional<double> duration;           ///< simulated time (s); required when bodies are given
-  int threads = 0;                          ///< OpenMP threads; 0: all cores
-  std::vector<BodyConfig> bodies;           ///< explicit bodies
-  std::vector<PlaneWall> walls;             ///< plane walls, normals of unit length
-  RecordConfig record;                      ///< trajectory recording
-  double initial_overlap_tolerance = 0.01;  ///< largest overlap allowed at the start, fraction of the smaller element radius (-)
-  PackingConfig packing;                    ///< the vibrated-packing job, when no bodies are listed
-  bool lists_bodies = false;                ///< the job has a "bodies" key: an explicit-body job
+  std::variant<PackingJobConfig, ExplicitJobConfig> kind;
 
-  bool isPackingJob() const { return !lists_bodies && bodies.empty(); }
+  [[nodiscard]] bool isPackingJob() const { return std::holds_alternative<PackingJobConfig>(kind); }
+  [[nodiscard]] PackingJobConfig& packing() { return std::get<PackingJobConfig>(kind); }
+  [[nodiscard]] const PackingJobConfig& packing() const { return std::get<PackingJobConfig>(kind); }
+  [[nodiscard]] ExplicitJobConfig& explicitBodies() { return std::get<ExplicitJobConfig>(kind); }
+  [[nodiscard]] const ExplicitJobConfig& explicitBodies() const { return std::get<ExplicitJobConfig>(kind); }
+  /// Materials, gravity, time step and threads, of either kind.
+  [[nodiscard]] SimulationSettings& simulation();
+  [[nodiscard]] const SimulationSettings& simulation() const;
 
   friend bool operator==(const JobConfig&, const JobConfig&);
 };
@@ -115,7 +116,7 @@ struct JobParse {
 };
 
 /// Read a job from JSON: unknown fields, wrong types and non-finite numbers are errors, then the values are
-/// checked with validateJobConfig. Orientations and normals are normalised.
+/// checked with validateJobConfig. Orientations and normals are normalised; the vibration is completed.
 [[nodiscard]] JobParse parseJobConfig(const nlohmann::json& job);
 
 /// As parseJobConfig, from the text of a JSON file; a syntax error is reported with its line and column.
@@ -135,13 +136,6 @@ struct JobParse {
 
 /// Shape of a body in the job's JSON form; equal specs give equal JSON, so it also serves as a cache key.
 [[nodiscard]] nlohmann::json toJson(const ShapeSpec& shape);
-
-/// The default element sphere radius of a cube or cuboid with n spheres along its longest edge L:
-/// min(L/(n + 2), shortest edge/4), which is a/6 for the default cube, n = 4 (m).
-[[nodiscard]] double defaultSphereRadius(const ShapeSpec& shape);
-
-/// The engine's form of a vibrated-packing job (time step 0 when "auto").
-[[nodiscard]] PackingJob toPackingJob(const JobConfig& job);
 
 /// "union" or "solid".
 [[nodiscard]] std::string_view massModelName(MassModel model);

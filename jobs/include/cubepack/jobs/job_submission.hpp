@@ -25,6 +25,10 @@ struct Submission {
   bool ok() const { return errors.empty(); }
 };
 
+/// The limits a vibrated-packing job must keep, each error naming the field to change and the server's flag.
+[[nodiscard]] std::vector<ConfigError> checkJobLimits(const PackingJobConfig& config, const SubmissionLimits& limits);
+
+/// Parse a submitted job body, refuse explicit-body jobs, check the limits.
 [[nodiscard]] Submission checkSubmission(std::string_view body, const SubmissionLimits& limits);
 
 }  // namespace cubepack

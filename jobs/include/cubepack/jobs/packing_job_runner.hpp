@@ -5,12 +5,12 @@
 // and the server both call it.
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "cubepack/analysis/packing_analysis.hpp"
 #include "cubepack/jobs/job_config.hpp"
+#include "cubepack/jobs/packing_result.hpp"
 #include "cubepack/vibrated_packing.hpp"
 
 namespace cubepack {
@@ -18,8 +18,6 @@ namespace cubepack {
 struct PackingRunOptions {
   std::filesystem::path out;          ///< the job's folder
   bool resume = false;                ///< continue from out/checkpoint.h5
-  OutputConfig output;                ///< the job's output section: checkpoints (checkpoint_every <= 0: none
-                                      ///< but the last), snapshots and pictures
   /// Called with every progress record, in order (also those re-read on resume, with `replayed` true).
   std::function<void(const ProgressRecord& record, bool replayed)> on_progress;
   /// Asked between records; when true the runner writes a checkpoint and returns unfinished.
@@ -28,14 +26,13 @@ struct PackingRunOptions {
 
 struct PackingRunOutcome {
   bool finished = false;              ///< false: stopped on request, resumable from the checkpoint
-  nlohmann::json summary;             ///< summary.json, when finished
+  std::optional<PackingResult> result;  ///< when finished
 };
 
-/// Run `job`, whose filled-in JSON form is `job_document`: it goes to job.json (with the time step actually
-/// used) and into the result files. Throws SimulationError when the state goes non-finite, std::invalid_argument
-/// for a job the engine cannot set up, std::runtime_error on file errors or a checkpoint of another job.
-PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job_document,
-                                const PackingRunOptions& options);
+/// Run the vibrated-packing job `config`: its filled-in JSON form goes to job.json (with the time step actually
+/// used) and into the result files; its output section says what else is written. Throws SimulationError when
+/// the state goes non-finite, std::runtime_error on file errors or a checkpoint of another job.
+PackingRunOutcome runPackingJob(const JobConfig& config, const PackingRunOptions& options);
 
 /// The settings the final and loose analyses use.
 [[nodiscard]] analysis::AnalysisSettings jobAnalysisSettings(const PackingJob& job);

@@ -21,9 +21,9 @@ struct JobProgress {
 
 class ProgressTracker {
  public:
-  /// `pour_min`, `relax_min`: the phases' shortest times (s); `vibration`: the vibration's duration (s).
-  ProgressTracker(double pour_min, double vibration, double relax_min)
-      : pour_min_(pour_min), vibration_(vibration), relax_min_(relax_min) {}
+  /// The fraction done is of the job's shortest protocol: pour.min_time + the vibration + relax.min_time.
+  explicit ProgressTracker(const PackingJob& job)
+      : pour_min_(job.pour.settle.min_time), vibration_(job.vibration.duration()), relax_min_(job.relax.min_time) {}
 
   void add(const ProgressRecord& record);
   [[nodiscard]] const JobProgress& progress() const { return progress_; }

@@ -1,23 +1,20 @@
 #pragma once
-// summary.json: the headline numbers of a finished vibrated-packing job (docs/architecture.md, "A job's outputs").
-// Non-finite numbers (an empty sampling region gives NaN) are written as null; `units` maps each field to its
-// unit.
-#include <string>
+// What a finished vibrated-packing job found: the loose and the final packing measured (densities with their
+// errors, coordination, RDF, order, contact types, bed height), its series, and how the run went. summary.json,
+// the CLI's closing lines and the server's job record are all written from it.
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "cubepack/analysis/packing_analysis.hpp"
+#include "cubepack/snapshot.hpp"
 #include "cubepack/vibrated_packing.hpp"
 
 namespace cubepack {
 
-struct SummaryInputs {
-  std::string job_name;
+struct PackingResult {
   analysis::PackingAnalysis loose;              ///< measured after pouring
   analysis::PackingAnalysis final_packing;      ///< measured at the end
   std::vector<ProgressRecord> series;           ///< every progress record
-  double wall_time = 0;                         ///< (s)
+  double wall_time = 0;                         ///< (s), over every session of a resumed job
   long steps = 0;                               ///< time steps taken (-)
   double element_sphere_steps_per_s = 0;        ///< every element sphere of every body, interior ones too (1/s)
   double body_steps_per_s = 0;                  ///< (1/s)
@@ -33,8 +30,5 @@ struct Throughput {
   double body_steps_per_s = 0;            ///< (1/s)
 };
 [[nodiscard]] Throughput throughput(const Snapshot& snapshot, long steps, double wall_time);
-
-/// The summary.json document.
-[[nodiscard]] nlohmann::json summaryJson(const SummaryInputs& inputs);
 
 }  // namespace cubepack

@@ -1,0 +1,108 @@
+#include "cubepack/jobs/summary_json.hpp"
+
+#include <cmath>
+
+namespace cubepack {
+
+namespace {
+
+using nlohmann::json;
+
+/// JSON has no NaN or infinity: a non-finite number is written as null.
+json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+json numbers(const std::vector<double>& xs) {
+  json out = json::array();
+  for (double x : xs) out.push_back(number(x));
+  return out;
+}
+
+json density(const analysis::PackingAnalysis& a) {
+  return {{"solid", number(a.density.solid)},
+          {"solid_error", number(a.density.solid_error)},
+          {"envelope", number(a.density.envelope)},
+          {"envelope_error", number(a.density.envelope_error)},
+          {"whole_bed", number(a.whole_bed_density)},
+          {"samples", a.density.samples}};
+}
+
+/// The structure of a packing: coordination, rdf, order, contact_types and bed_height.
+json structure(const analysis::PackingAnalysis& f) {
+  const analysis::ContactTypes& t = f.contact_types;
+  return {{"coordination",
+           {{"mean_in_region", number(f.coordination.mean_in_region)},
+            {"mean", number(f.coordination.mean)},
+            {"histogram", f.coordination.histogram},
+            {"bodies_touching_walls", f.coordination.bodies_touching_walls}}},
+          {"rdf", {{"r", numbers(f.rdf.r)}, {"g", numbers(f.rdf.g)}}},
+          {"order",
+           {{"p4", number(f.orientation.p4)},
+            {"s2", number(f.orientation.s2)},
+            {"p4_all", number(f.orientation_all.p4)},
+            {"s2_all", number(f.orientation_all.s2)}}},
+          {"contact_types",
+           {{"face_face", t.count(analysis::ContactType::FaceFace)},
+            {"edge_face", t.count(analysis::ContactType::EdgeFace)},
+            {"vertex_face", t.count(analysis::ContactType::VertexFace)},
+            {"edge_edge", t.count(analysis::ContactType::EdgeEdge)},
+            {"other", t.count(analysis::ContactType::Other)}}},
+          {"bed_height", number(f.bed.height)}};
+}
+
+const json& structureUnits() {
+  static const json units = {{"coordination", "-"}, {"rdf.r", "m"},         {"rdf.g", "-"},
+                             {"order", "-"},        {"contact_types", "-"}, {"bed_height", "m"}};
+  return units;
+}
+
+}  // namespace
+
+Throughput throughput(const Snapshot& snapshot, long steps, double wall_time) {
+  double spheres = 0;
+  for (int id : snapshot.shape) spheres += static_cast<double>(snapshot.shapes.at(static_cast<std::size_t>(id)).radii.size());
+  if (!(wall_time > 0)) return {};
+  const double per_s = static_cast<double>(steps) / wall_time;
+  return {spheres * per_s, snapshot.bodyCount() * per_s};
+}
+
+json packingAnalysisJson(const analysis::PackingAnalysis& packing) {
+  json j = structure(packing);
+  j["density"] = density(packing);
+  j["units"] = structureUnits();
+  j["units"]["density"] = "-";
+  return j;
+}
+
+json summaryJson(const std::string& job_name, const PackingResult& in) {
+  const analysis::PackingAnalysis& f = in.final_packing;
+  json summary = structure(f);
+  summary["job"] = job_name;
+  summary["loose_density"] = density(in.loose);
+  summary["final_density"] = density(f);
+  summary["density_gain"] = number(f.density.solid - in.loose.density.solid);
+  summary["max_overlap"] = number(in.max_overlap);
+  summary["max_overlap_fraction_of_a"] = number(in.max_overlap_fraction_of_a);
+  summary["wall_time_s"] = number(in.wall_time);
+  summary["steps"] = in.steps;
+  summary["time_step"] = number(in.time_step);
+  summary["element_sphere_steps_per_s"] = number(in.element_sphere_steps_per_s);
+  summary["body_steps_per_s"] = number(in.body_steps_per_s);
+  summary["settle_timed_out"] = in.settle_timed_out;
+  summary["progress_records"] = in.series.size();
+  json units = structureUnits();
+  units.update({{"loose_density", "-"},
+                {"final_density", "-"},
+                {"density_gain", "-"},
+                {"max_overlap", "m"},
+                {"max_overlap_fraction_of_a", "-"},
+                {"wall_time_s", "s"},
+                {"steps", "-"},
+                {"time_step", "s"},
+                {"element_sphere_steps_per_s", "1/s"},
+                {"body_steps_per_s", "1/s"},
+                {"progress_records", "-"}});
+  summary["units"] = units;
+  return summary;
+}
+
+}  // namespace cubepack
