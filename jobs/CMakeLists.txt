@@ -9,6 +9,10 @@ add_library(cubepack_jobs
   src/progress_tracker.cpp
   src/result_files.cpp
   src/summary_json.cpp
+  src/study_config.cpp
+  src/study_pictures.cpp
+  src/study_results.cpp
+  src/study_runner.cpp
 )
 target_include_directories(cubepack_jobs PUBLIC include PRIVATE src)
 target_link_libraries(cubepack_jobs PUBLIC cubepack_io cubepack_render cubepack_engine nlohmann_json::nlohmann_json)

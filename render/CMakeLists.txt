@@ -28,6 +28,7 @@ add_library(cubepack_render
   src/container_walls.cpp
   src/packing_image.cpp
   src/density_plot.cpp
+  src/xy_chart.cpp
 )
 target_include_directories(cubepack_render PUBLIC include PRIVATE src ${OSMESA_INCLUDE_DIR})
 # OSMesa first: it must come before VTK's libOpenGL on the link line, or GL calls bind to the X11 library and

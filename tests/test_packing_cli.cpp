@@ -295,7 +295,7 @@ TEST_F(PackingCli, PeriodicJobRunsToTheEnd) {
 
 TEST_F(PackingCli, ExampleJobsAreVibratedPackingJobs) {
   const fs::path examples = fs::path(CUBEPACK_SOURCE_DIR) / "examples";
-  for (const char* name : {"default.json", "paper.json", "sweep-gamma.json"}) {
+  for (const char* name : {"default.json", "paper.json"}) {
     const auto o = cubepack("validate " + quoted(examples / name));
     ASSERT_EQ(o.code, 0) << name << ": " << o.err;
     const json j = json::parse(o.out);

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <ctime>
+#include <fstream>
 #include <ostream>
 
 #include "cubepack/jobs/explicit_job_runner.hpp"
@@ -9,6 +10,7 @@
 #include "cubepack/cli/packing_progress.hpp"
 #include "cubepack/jobs/job_config.hpp"
 #include "cubepack/io/result_file.hpp"
+#include "cubepack/jobs/study_config.hpp"
 #include "cubepack/jobs/summary_json.hpp"
 #include "cubepack/jobs/result_files.hpp"
 
@@ -115,7 +117,32 @@ int analyzeCommand(const std::filesystem::path& result, std::ostream& out, std::
   }
 }
 
+namespace {
+
+/// A study names the fields it varies; a job does not.
+bool isStudyFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  const auto j = nlohmann::json::parse(in, nullptr, false);
+  return j.is_object() && j.contains("vary");
+}
+
+int validateStudy(const std::filesystem::path& path, std::ostream& out, std::ostream& err) {
+  const StudyParse study = loadStudy(path);
+  if (!study.ok()) {
+    printErrors(study.errors, err);
+    return kExitBadInput;
+  }
+  nlohmann::ordered_json j = toJson(study.config);
+  j["members"] = nlohmann::ordered_json::array();
+  for (const StudyMember& m : study.members) j["members"].push_back(m.name);
+  out << j.dump(2) << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
 int validateCommand(const std::filesystem::path& job, std::ostream& out, std::ostream& err) {
+  if (isStudyFile(job)) return validateStudy(job, out, err);
   const auto parse = loadJobConfig(job);
   if (!parse.ok()) {
     printErrors(parse.errors, err);

@@ -7,6 +7,7 @@
 #include "cubepack/cli/render_command.hpp"
 #include "cubepack/jobs/job_config.hpp"
 #include "cubepack/cli/serve_subcommand.hpp"
+#include "cubepack/cli/study_command.hpp"
 
 int main(int argc, char** argv) {
   using namespace cubepack;
@@ -35,9 +36,21 @@ int main(int argc, char** argv) {
   analyze->add_option("result", analyze_file, "A result.h5 written by cubepack run")->required();
 
   std::string validate_job;
-  auto* validate = app.add_subcommand("validate", "Check a job: print it with every default filled in (exit 0), "
+  auto* validate = app.add_subcommand("validate", "Check a job or a study: print it with every default filled in (exit 0), "
                                                   "or its errors as 'field: message' on stderr (exit 2)");
-  validate->add_option("job", validate_job, "The job file (JSON)")->required();
+  validate->add_option("job", validate_job, "The job or study file (JSON)")->required();
+
+  StudyCommandOptions study_options;
+  std::string study_file, study_resume, study_out;
+  auto* study = app.add_subcommand("study", "Run a study: a base job with fields varied and seeds, its members K at a "
+                                            "time; rerun to go on after a stop (finished members are not rerun)");
+  study->add_option("study", study_file, "The study file (JSON); not with --resume");
+  study->add_option("--out,-o", study_out, "Output folder (default: runs/<study name>/)");
+  study->add_option("--resume", study_resume, "Continue the study in this output folder");
+  study->add_option("--parallel,-k", study_options.parallel, "Jobs at once (default: one per core)")
+      ->check(CLI::Range(1, 1024));
+  study->add_option("--threads,-t", study_options.threads, "OpenMP threads of each job (default 1)")
+      ->check(CLI::Range(1, 1024));
 
   server::ServeOptions serve_options;
   auto* serve = addServeSubcommand(app, serve_options);
@@ -78,5 +91,19 @@ int main(int argc, char** argv) {
   if (*analyze) return analyzeCommand(analyze_file, std::cout, std::cerr);
   if (*serve) return server::runServer(serve_options);
   if (*render) return renderCommand(render_options, std::cout, std::cerr);
+  if (*study) {
+    if (study_file.empty() == study_resume.empty()) {
+      std::cerr << "study: give a study file, or --resume DIR\n";
+      return kExitBadInput;
+    }
+    study_options.study = study_file;
+    if (!study_out.empty()) study_options.out = study_out;
+    if (!study_resume.empty()) {
+      study_options.resume = true;
+      study_options.out = study_resume;
+    }
+    study_options.progress = ProgressMeter::styleFor(stderr);
+    return studyCommand(study_options, std::cout, std::cerr);
+  }
   return kExitBadInput;
 }

@@ -34,7 +34,10 @@ double pourMaxSpeed(const PackingJob& job, double insertion_height) {
   const double g = job.simulation.gravity.norm();
   const double fall = std::sqrt(job.pour.drop_speed * job.pour.drop_speed + 2 * g * std::max(0.0, insertion_height));
   const double shake = job.vibration.amplitude * 2 * kPi * job.vibration.frequency;
-  return fall + 2 * shake;
+  // The fall sets the pour's speeds, the container's stroke the vibration's (a wall meeting a body moving the
+  // other way at up to 2 A omega): the larger of the two, so that a vibration gentler than the fall leaves the
+  // time step, and with it the pour, exactly as it is for any other such vibration.
+  return std::max(fall, 2 * shake);
 }
 
 namespace {
@@ -100,6 +103,9 @@ VibratedPacking::VibratedPacking(const PackingJob& job) : job_(job), sim_(buildS
   length_scale_ = lengthScale(sim_.shape(0));
   const double period_steps = 1.0 / (job_.vibration.frequency * job_.simulation.time_step);
   progress_every_ = job_.progress_every > 0 ? job_.progress_every : std::max(1L, std::lround(period_steps / 10));
+  pour_progress_every_ = job_.progress_every > 0
+                             ? job_.progress_every
+                             : std::max(1L, std::lround(kPourRecordInterval / job_.simulation.time_step));
 }
 
 void VibratedPacking::enterPhase(Phase next) {
@@ -146,7 +152,9 @@ bool VibratedPacking::settled(const SettleCriterion& c) const {
 }
 
 ProgressRecord VibratedPacking::advance() {
-  for (long k = 0; k < progress_every_ && !done(); ++k) {
+  // The pour keeps its own cadence, so that its records and the step it ends on do not depend on the vibration.
+  const long every = state_.phase == Phase::Pour ? pour_progress_every_ : progress_every_;
+  for (long k = 0; k < every && !done(); ++k) {
     sim_.step();
     const double elapsed = sim_.time() - state_.phase_start;
     const Phase before = state_.phase;
@@ -154,7 +162,7 @@ ProgressRecord VibratedPacking::advance() {
     // energy sum over all bodies).
     switch (state_.phase) {
       case Phase::Pour:
-        if ((k + 1 == progress_every_ && settled(job_.pour.settle)) || elapsed >= job_.pour.settle.max_time) {
+        if ((k + 1 == every && settled(job_.pour.settle)) || elapsed >= job_.pour.settle.max_time) {
           state_.settle_timed_out |= elapsed >= job_.pour.settle.max_time;
           enterPhase(Phase::Vibrate);
         }
@@ -163,7 +171,7 @@ ProgressRecord VibratedPacking::advance() {
         if (sim_.time() >= state_.vibration_end - 0.5 * job_.simulation.time_step) enterPhase(Phase::Relax);
         break;
       case Phase::Relax:
-        if ((k + 1 == progress_every_ && settled(job_.relax)) || elapsed >= job_.relax.max_time) {
+        if ((k + 1 == every && settled(job_.relax)) || elapsed >= job_.relax.max_time) {
           state_.settle_timed_out |= elapsed >= job_.relax.max_time;
           enterPhase(Phase::Done);
         }

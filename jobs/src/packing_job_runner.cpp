@@ -25,8 +25,28 @@ void writeText(const std::filesystem::path& path, const std::string& text) {
   if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
+// Written aside and renamed, so a kill mid-write never leaves a torn file for a resume to read.
+template <class Write>
+void writeAtomically(const std::filesystem::path& path, Write write) {
+  auto tmp = path;
+  tmp += ".tmp";
+  write(tmp);
+  std::filesystem::rename(tmp, path);
+}
+
 
 }  // namespace
+
+nlohmann::json pourDocument(nlohmann::json job) {
+  for (const char* key : {"name", "version", "threads", "vibration", "relax"}) job.erase(key);
+  if (job.contains("output")) {
+    const nlohmann::json output = job["output"];
+    job["output"] = nlohmann::json::object();
+    for (const char* key : {"progress_every", "probe_samples"})
+      if (output.contains(key)) job["output"][key] = output[key];
+  }
+  return job;
+}
 
 analysis::AnalysisSettings jobAnalysisSettings(const PackingJob& job) {
   analysis::AnalysisSettings settings;
@@ -70,6 +90,26 @@ PackingRunOutcome runPackingJob(const JobConfig& config, const PackingRunOptions
     wall_before = state.value("wall_time", 0.0);
     if (std::filesystem::exists(loose_path))
       loose = analysis::analyzePacking(readResultFile(loose_path).snapshot, settings);
+  } else if (options.pour_from) {
+    // The end of a pour made for another job with the same pour: go on from it with this job's vibration.
+    const ResultFile pour = readResultFile(*options.pour_from);
+    if (!pour.checkpoint)
+      throw std::runtime_error(options.pour_from->string() + " holds no state to go on from (not a pour's loose.h5)");
+    if (pourDocument(nlohmann::json::parse(pour.job_json)) != pourDocument(document))
+      throw std::runtime_error(options.pour_from->string() + " is the pour of a job with another pour");
+    writeText(options.out / result_file::kJob, job_json);
+    ProtocolState protocol = pour.checkpoint->protocol;
+    protocol.vibration_end = protocol.vibration_start + packing.job().vibration.duration();
+    packing.restore(protocol, pour.checkpoint->dynamics);
+    series = pour.checkpoint->series;
+    loose = analysis::analyzePacking(pour.snapshot, settings);
+    ResultFile loose_file;
+    loose_file.job_json = job_json;
+    loose_file.snapshot = pour.snapshot;
+    writeAtomically(loose_path, [&](const std::filesystem::path& tmp) {
+      writeResultFile(tmp, loose_file, ResultAnalyses{std::nullopt, loose});
+    });
+    snapshots.write(pour.snapshot, series.back());  // the loose packing's snapshot, as a pour of its own writes it
   } else {
     writeText(options.out / result_file::kJob, job_json);
     series.push_back(packing.probe());
@@ -110,12 +150,18 @@ PackingRunOutcome runPackingJob(const JobConfig& config, const PackingRunOptions
       ResultFile loose_file;
       loose_file.job_json = job_json;
       loose_file.snapshot = snap;
+      // A pour made to be shared keeps the state to go on from.
+      if (options.pour_only)
+        loose_file.checkpoint = Checkpoint{job_json, packing.protocolState(), packing.simulation().dynamicState(),
+                                           series, runnerState()};
       loose = analysis::analyzePacking(snap, settings);
-      // Written aside and renamed, so a kill mid-write never leaves a torn loose.h5 for a resume to read.
-      auto loose_tmp = loose_path;
-      loose_tmp += ".tmp";
-      writeResultFile(loose_tmp, loose_file, ResultAnalyses{std::nullopt, loose});
-      std::filesystem::rename(loose_tmp, loose_path);
+      writeAtomically(loose_path, [&](const std::filesystem::path& tmp) {
+        writeResultFile(tmp, loose_file, ResultAnalyses{std::nullopt, loose});
+      });
+      if (options.pour_only) {
+        csv.close();
+        return {false, std::nullopt, true};
+      }
     }
     if (snapshots.due(previous, record, packing.protocolState().vibration_start))
       snapshots.write(packing.snapshot(), record);

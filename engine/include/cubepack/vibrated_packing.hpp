@@ -56,8 +56,13 @@ struct PackingJob {
   SimulationSettings simulation;             ///< materials, gravity, time step (fixed here), threads
   std::uint64_t seed = 1;                    ///< insertion positions and orientations
   long progress_every = 0;                   ///< steps between progress records; 0: ten per vibration cycle
+                                             ///< (and one every kPourRecordInterval while pouring)
   long probe_samples = 20000;                ///< density sample points of a progress record (-)
 };
+
+/// While pouring, a job whose progress_every is 0 records its progress this often (s of simulated time): ten
+/// records per cycle of a 50 Hz vibration, but fixed, so the pour is the same whatever the vibration.
+inline constexpr double kPourRecordInterval = 0.002;
 
 enum class Phase { Pour, Vibrate, Relax, Done };
 [[nodiscard]] const char* phaseName(Phase phase);
@@ -100,7 +105,7 @@ class VibratedPacking {
   const PackingJob& job() const { return job_; }
   const Simulation& simulation() const { return sim_; }
   const ShapeTemplate& particle() const { return sim_.shape(0); }
-  long progressEvery() const { return progress_every_; }
+  long progressEvery() const { return progress_every_; }          ///< steps between records, after the pour
   Snapshot snapshot() const;
   analysis::PackingAnalysis analyze(const analysis::AnalysisSettings& settings) const;
 
@@ -116,6 +121,7 @@ class VibratedPacking {
   Simulation sim_;
   ProtocolState state_;
   long progress_every_ = 1;
+  long pour_progress_every_ = 1;
   double length_scale_ = 0;
 };
 
@@ -123,7 +129,8 @@ class VibratedPacking {
 /// validation has checked that the two given are > 0 and g > 0.
 void resolveVibration(VibrationSettings& v, double g, VibrationGiven given);
 
-/// The largest speed a pour and vibration reach, for the automatic time step (m/s).
+/// The largest speed a pour and vibration reach, for the automatic time step (m/s): the larger of the fall
+/// from the top of the insertion region and twice the container's peak speed.
 [[nodiscard]] double pourMaxSpeed(const PackingJob& job, double insertion_height);
 
 }  // namespace cubepack

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cubepack/analysis/packing_analysis.hpp"
@@ -22,12 +24,22 @@ struct PackingRunOptions {
   std::function<void(const ProgressRecord& record, bool replayed)> on_progress;
   /// Asked between records; when true the runner writes a checkpoint and returns unfinished.
   std::function<bool()> stop_requested;
+  /// Stop at the end of the pour, leaving in loose.h5 the state to go on from (a pour shared by the jobs of a
+  /// study that differ only in their vibration or relaxation).
+  bool pour_only = false;
+  /// Instead of pouring, go on from the end of such a pour (its loose.h5), whose job has the same pour.
+  std::optional<std::filesystem::path> pour_from;
 };
 
 struct PackingRunOutcome {
-  bool finished = false;              ///< false: stopped on request, resumable from the checkpoint
+  bool finished = false;              ///< false: stopped on request (resumable from the checkpoint), or poured
   std::optional<PackingResult> result;  ///< when finished
+  bool poured = false;                ///< a pour_only run that has written its loose.h5
 };
+
+/// The part of a filled job document (as job.json holds it, time step resolved) that decides its pour: two
+/// jobs whose pour documents are equal pour the same loose packing, bit for bit.
+[[nodiscard]] nlohmann::json pourDocument(nlohmann::json job_document);
 
 /// Run the vibrated-packing job `config`: its filled-in JSON form goes to job.json (with the time step actually
 /// used) and into the result files; its output section says what else is written. Throws SimulationError when

@@ -1,0 +1,25 @@
+#pragma once
+// `cubepack study`: run a study (a parameter sweep with seeds) on this machine, resumably.
+#include <cstdio>
+#include <filesystem>
+#include <iosfwd>
+#include <optional>
+
+#include "cubepack/cli/progress_meter.hpp"
+
+namespace cubepack {
+
+struct StudyCommandOptions {
+  std::filesystem::path study;                 ///< the study file; with `resume`, OUT/study.json
+  std::optional<std::filesystem::path> out;    ///< default runs/<study name>/
+  bool resume = false;                         ///< continue the study in `out`
+  int parallel = 0;                            ///< jobs at once; 0: one per core
+  int threads = 1;                             ///< OpenMP threads per job
+  ProgressMeter::Style progress = ProgressMeter::Style::Silent;
+};
+
+/// Messages and the closing table on `out`, errors (`field: message`) on `err`, progress on `progress_out`.
+int studyCommand(const StudyCommandOptions& options, std::ostream& out, std::ostream& err,
+                 std::FILE* progress_out = stderr);
+
+}  // namespace cubepack
