@@ -2,6 +2,7 @@
 # and write its outputs, and the names of those outputs. The CLI and the server both stand on it.
 add_library(cubepack_jobs
   src/job_config.cpp
+  src/job_cost.cpp
   src/job_submission.cpp
   src/explicit_job_runner.cpp
   src/packing_job_runner.cpp

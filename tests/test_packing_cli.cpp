@@ -72,7 +72,8 @@ TEST_F(PackingCli, ValidatePrintsTheFilledJobWithEverySection) {
   write("job.json", {{"name", "filled"}, {"particle", {{"count", 40}}}});
   const auto o = cubepack("validate job.json");
   ASSERT_EQ(o.code, 0) << o.err;
-  EXPECT_EQ(o.err, "");
+  // The cost, on stderr so that stdout stays the job.
+  EXPECT_EQ(o.err.rfind("estimate: 40 particles, 2560 element spheres", 0), 0u) << o.err;
   const json j = json::parse(o.out);
   for (const char* key : {"particle", "container", "pour", "vibration", "relax", "output", "material", "wall_material",
                           "gravity", "time_step", "seed", "threads", "version"})

@@ -10,6 +10,7 @@
 #include "cubepack/cli/packing_progress.hpp"
 #include "cubepack/jobs/job_config.hpp"
 #include "cubepack/io/result_file.hpp"
+#include "cubepack/jobs/job_cost.hpp"
 #include "cubepack/jobs/study_config.hpp"
 #include "cubepack/jobs/summary_json.hpp"
 #include "cubepack/jobs/result_files.hpp"
@@ -119,11 +120,34 @@ int analyzeCommand(const std::filesystem::path& result, std::ostream& out, std::
 
 namespace {
 
+std::string duration(double s) {
+  char text[32];
+  if (s < 120) std::snprintf(text, sizeof text, "%.0f s", s);
+  else if (s < 7200) std::snprintf(text, sizeof text, "%.0f min", s / 60);
+  else if (s < 3 * 86400) std::snprintf(text, sizeof text, "%.1f h", s / 3600);
+  else std::snprintf(text, sizeof text, "%.0f days", s / 86400);
+  return text;
+}
+
 /// A study names the fields it varies; a job does not.
 bool isStudyFile(const std::filesystem::path& path) {
   std::ifstream in(path);
   const auto j = nlohmann::json::parse(in, nullptr, false);
   return j.is_object() && j.contains("vary");
+}
+
+/// What the job will cost, on `err` so that `out` stays the job.
+void printEstimate(const PackingJobConfig& job, std::ostream& err) {
+  const JobCost c = estimateCost(job);
+  const double rate = measureThroughput(job);
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "estimate: %ld particles, %ld element spheres (%ld in the contact search), about %.2g GB of memory; "
+                "time step %.3g s, %.3g s simulated at least (%.3g steps, %.3g sphere-steps): about %s on one "
+                "core at %.3g sphere-steps/s (measured now on a small falling bed, so a lower bound)\n",
+                c.bodies, c.element_spheres, c.surface_spheres, c.memory_bytes / 1e9, c.time_step, c.simulated_time,
+                c.steps, c.sphere_steps, rate > 0 ? duration(c.sphere_steps / rate).c_str() : "?", rate);
+  err << text;
 }
 
 int validateStudy(const std::filesystem::path& path, std::ostream& out, std::ostream& err) {
@@ -150,6 +174,7 @@ int validateCommand(const std::filesystem::path& job, std::ostream& out, std::os
   }
   if (parse.config.isPackingJob()) {
     out << toJsonText(parse.config);
+    printEstimate(parse.config.packing(), err);
     return kExitOk;
   }
   const auto prepared = prepareExplicitJob(parse.config);

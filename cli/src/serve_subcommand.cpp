@@ -26,6 +26,17 @@ CLI::App* addServeSubcommand(CLI::App& app, server::ServeOptions& o) {
                     "Longest protocol a job may ask for: pour.max_time + vibration + relax.max_time (s)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  serve->add_option("--max-element-spheres", o.limits.max_element_spheres,
+                    "Most element spheres of one job (particles x spheres per particle)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  serve->add_option("--max-memory", o.limits.max_memory_bytes, "Largest estimated memory of one job (bytes)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  serve->add_option("--max-sphere-steps", o.limits.max_sphere_steps,
+                    "Largest estimated compute of one job: surface spheres x expected time steps")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   serve->add_option("--max-body", o.limits.max_body_bytes, "Largest request body (bytes)")
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30))
       ->capture_default_str();

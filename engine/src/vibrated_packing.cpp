@@ -151,18 +151,23 @@ bool VibratedPacking::settled(const SettleCriterion& c) const {
   return sim_.kineticEnergy() / sim_.bodyCount() < c.energy * scale;
 }
 
-ProgressRecord VibratedPacking::advance() {
+ProgressRecord VibratedPacking::advance() { return *advance({}); }
+
+std::optional<ProgressRecord> VibratedPacking::advance(const std::function<bool()>& stop_requested) {
   // The pour keeps its own cadence, so that its records and the step it ends on do not depend on the vibration.
   const long every = state_.phase == Phase::Pour ? pour_progress_every_ : progress_every_;
-  for (long k = 0; k < every && !done(); ++k) {
+  long& k = state_.steps_since_record;
+  while (k < every && !done()) {
+    if (stop_requested && stop_requested()) return std::nullopt;
     sim_.step();
+    ++k;
     const double elapsed = sim_.time() - state_.phase_start;
     const Phase before = state_.phase;
     // Phase ends are checked every step for vibration (a time) and at the record cadence for settling (an
     // energy sum over all bodies).
     switch (state_.phase) {
       case Phase::Pour:
-        if ((k + 1 == every && settled(job_.pour.settle)) || elapsed >= job_.pour.settle.max_time) {
+        if ((k == every && settled(job_.pour.settle)) || elapsed >= job_.pour.settle.max_time) {
           state_.settle_timed_out |= elapsed >= job_.pour.settle.max_time;
           enterPhase(Phase::Vibrate);
         }
@@ -171,7 +176,7 @@ ProgressRecord VibratedPacking::advance() {
         if (sim_.time() >= state_.vibration_end - 0.5 * job_.simulation.time_step) enterPhase(Phase::Relax);
         break;
       case Phase::Relax:
-        if ((k + 1 == every && settled(job_.relax)) || elapsed >= job_.relax.max_time) {
+        if ((k == every && settled(job_.relax)) || elapsed >= job_.relax.max_time) {
           state_.settle_timed_out |= elapsed >= job_.relax.max_time;
           enterPhase(Phase::Done);
         }
@@ -180,6 +185,7 @@ ProgressRecord VibratedPacking::advance() {
     }
     if (state_.phase != before) break;
   }
+  k = 0;
   return probe();
 }
 

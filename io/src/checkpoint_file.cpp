@@ -42,6 +42,7 @@ void writeCheckpointGroup(const H5::Group& group, const Checkpoint& checkpoint) 
   writeAttribute(protocol, "vibration_start", p.vibration_start, "s");
   writeAttribute(protocol, "vibration_end", p.vibration_end, "s");
   writeAttribute(protocol, "settle_timed_out", static_cast<int>(p.settle_timed_out));
+  writeAttribute(protocol, "steps_since_record", p.steps_since_record);
 
   const H5::Group dynamics = group.createGroup("dynamics");
   const Simulation::DynamicState& d = checkpoint.dynamics;
@@ -87,6 +88,8 @@ Checkpoint readCheckpointGroup(const H5::Group& group) {
   p.vibration_start = readDoubleAttribute(protocol, "vibration_start");
   p.vibration_end = readDoubleAttribute(protocol, "vibration_end");
   p.settle_timed_out = readLongAttribute(protocol, "settle_timed_out") != 0;
+  // Checkpoints written before a stop could fall between two records have none: they sit on a record.
+  p.steps_since_record = protocol.attrExists("steps_since_record") ? readLongAttribute(protocol, "steps_since_record") : 0;
 
   const H5::Group dynamics = group.openGroup("dynamics");
   Simulation::DynamicState& d = checkpoint.dynamics;

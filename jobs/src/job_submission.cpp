@@ -1,10 +1,19 @@
 #include "cubepack/jobs/job_submission.hpp"
 
+#include <cmath>
 #include <cstdio>
+
+#include "cubepack/jobs/job_cost.hpp"
 
 namespace cubepack {
 
 namespace {
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", v);
+  return text;
+}
 
 std::string seconds(double s) {
   char text[32];
@@ -33,6 +42,30 @@ std::vector<ConfigError> checkJobLimits(const PackingJobConfig& config, const Su
                                  "this server's limit of " +
                                  seconds(limits.max_simulated_time) + " (--max-simulated-time)"});
   }
+  if (!errors.empty()) return errors;
+  // The cost: element spheres first (a count), then what needs the particles inserted (memory, steps).
+  const ShapeSpec& particle = p.particle;
+  const bool box = particle.type == ShapeSpec::Type::Cube || particle.type == ShapeSpec::Type::Cuboid;
+  const char* shape_field = box ? "particle.spheres_per_edge" : "particle.count";
+  const double per_body = box ? std::pow(particle.spheres_per_edge, 3) : 1;  // at most n^3 for a lattice
+  if (per_body * p.count > static_cast<double>(limits.max_element_spheres)) {
+    errors.push_back({shape_field, number(per_body * p.count) + " element spheres (" + std::to_string(p.count) +
+                                       " particles) are more than this server's limit of " +
+                                       number(static_cast<double>(limits.max_element_spheres)) +
+                                       " (--max-element-spheres)"});
+    return errors;
+  }
+  const JobCost cost = estimateCost(config);
+  if (cost.memory_bytes > limits.max_memory_bytes)
+    errors.push_back({"particle.count", "the job needs about " + number(cost.memory_bytes / 1e9) +
+                                            " GB of memory, more than this server's limit of " +
+                                            number(limits.max_memory_bytes / 1e9) + " GB (--max-memory)"});
+  if (cost.sphere_steps > limits.max_sphere_steps)
+    errors.push_back({"vibration.cycles", "the job costs about " + number(cost.sphere_steps) + " sphere-steps (" +
+                                              number(static_cast<double>(cost.surface_spheres)) + " spheres x " +
+                                              number(cost.steps) + " steps of " + number(cost.time_step) +
+                                              " s), more than this server's limit of " + number(limits.max_sphere_steps) +
+                                              " (--max-sphere-steps)"});
   return errors;
 }
 

@@ -133,14 +133,25 @@ PackingRunOutcome runPackingJob(const JobConfig& config, const PackingRunOptions
 
   auto last_checkpoint = Clock::now();
   const long first_step = packing.simulation().stepCount();
+  // Asked before every step, so that a stop or a cancel takes effect within a step of any job's size.
+  auto stop = [&] {
+    return (options.stop_requested && options.stop_requested()) || (options.cancel_requested && options.cancel_requested());
+  };
   while (!packing.done()) {
-    if (options.stop_requested && options.stop_requested()) {
+    const Phase before = packing.phase();
+    const ProgressRecord previous = series.back();
+    const std::optional<ProgressRecord> next = packing.advance(stop);
+    if (!next) {
+      csv.close();
+      if (options.cancel_requested && options.cancel_requested()) {
+        // Nothing will go on from here: no checkpoint is written, and the last one goes.
+        std::filesystem::remove(checkpoint_path);
+        return {false, std::nullopt, false, true};
+      }
       checkpoint();
       return {false, {}};
     }
-    const Phase before = packing.phase();
-    const ProgressRecord previous = series.back();
-    const ProgressRecord record = packing.advance();
+    const ProgressRecord& record = *next;
     series.push_back(record);
     csv.append(record);
     if (options.on_progress) options.on_progress(record, false);

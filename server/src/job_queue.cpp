@@ -185,7 +185,8 @@ void JobQueue::runOne(const std::string& id) {
         last_saved = Clock::now();
       }
     };
-    run.stop_requested = [&] { return state->cancel || stopping_; };
+    run.stop_requested = [&] { return stopping_.load(); };
+    run.cancel_requested = [&] { return state->cancel.load(); };
 
     const PackingRunOutcome outcome = runPackingJob(config, run);
     JobProgress final_progress = tracker.progress();

@@ -3,6 +3,7 @@
 // steps. Knows nothing of files: the job runner writes what it reports.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 
 #include "cubepack/analysis/packing_analysis.hpp"
@@ -87,6 +88,7 @@ struct ProtocolState {
   double vibration_start = -1;       ///< time the container began to move (s); < 0 before
   double vibration_end = -1;         ///< time it stops (s)
   bool settle_timed_out = false;     ///< a phase ended at its max_time, not settled
+  long steps_since_record = 0;       ///< steps taken towards the next progress record (a stop may come between)
 };
 
 class VibratedPacking {
@@ -97,6 +99,9 @@ class VibratedPacking {
   /// Run to the next progress record: `progress_every` steps, or fewer when the phase changes. The record
   /// of a phase change is taken at the first step of the new phase.
   ProgressRecord advance();
+  /// As advance(), but `stop_requested` is asked before every step: when it says stop, nothing is recorded and
+  /// the state is left mid-way (a checkpoint of it goes on to the same record as an uninterrupted run).
+  std::optional<ProgressRecord> advance(const std::function<bool()>& stop_requested);
   /// Measure the current state.
   ProgressRecord probe() const;
 

@@ -16,6 +16,10 @@ struct SubmissionLimits {
   int max_particles = 20000;           ///< particles of one job (-)
   double max_simulated_time = 600;     ///< longest protocol: pour.max_time + vibration + relax.max_time (s)
   std::size_t max_body_bytes = 1 << 20;  ///< request body (bytes)
+  // Limits by cost (job_cost.hpp), so that no job within the particle count can take the machine for weeks.
+  long max_element_spheres = 5'000'000;  ///< every element sphere of every particle (-)
+  double max_memory_bytes = 8e9;         ///< estimated peak memory (bytes)
+  double max_sphere_steps = 1e12;        ///< surface spheres x expected steps (-)
 };
 
 struct Submission {

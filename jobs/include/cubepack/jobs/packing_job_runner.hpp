@@ -22,8 +22,10 @@ struct PackingRunOptions {
   bool resume = false;                ///< continue from out/checkpoint.h5
   /// Called with every progress record, in order (also those re-read on resume, with `replayed` true).
   std::function<void(const ProgressRecord& record, bool replayed)> on_progress;
-  /// Asked between records; when true the runner writes a checkpoint and returns unfinished.
+  /// Asked before every step; when true the runner writes a checkpoint and returns unfinished.
   std::function<bool()> stop_requested;
+  /// Asked likewise; when true the runner returns at once, writes no checkpoint and removes the last one.
+  std::function<bool()> cancel_requested;
   /// Stop at the end of the pour, leaving in loose.h5 the state to go on from (a pour shared by the jobs of a
   /// study that differ only in their vibration or relaxation).
   bool pour_only = false;
@@ -35,6 +37,7 @@ struct PackingRunOutcome {
   bool finished = false;              ///< false: stopped on request (resumable from the checkpoint), or poured
   std::optional<PackingResult> result;  ///< when finished
   bool poured = false;                ///< a pour_only run that has written its loose.h5
+  bool cancelled = false;             ///< stopped by cancel_requested: nothing left to resume
 };
 
 /// The part of a filled job document (as job.json holds it, time step resolved) that decides its pour: two

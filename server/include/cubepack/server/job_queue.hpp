@@ -1,7 +1,8 @@
 #pragma once
 // The queue of submitted jobs and the workers that run them, in submission order, through the same job runner
-// as `cubepack run`, each into DATA/jobs/<id>/. A running job is stopped between two progress records (for a
-// cancel, or when the server stops, in which case it checkpoints and stays queued for the next start).
+// as `cubepack run`, each into DATA/jobs/<id>/. A running job is stopped within one time step, whatever its size
+// (for a cancel, which removes its checkpoint, or when the server stops, in which case it checkpoints and stays
+// queued for the next start).
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -49,7 +50,7 @@ class JobQueue {
   SubmitResult submit(const JobRecord& job);
 
   enum class CancelResult { Cancelled, Stopping, Finished, Unknown };
-  /// A queued job is cancelled at once; a running one is asked to stop at its next record.
+  /// A queued job is cancelled at once; a running one stops within a step, and its checkpoint is removed.
   CancelResult cancel(const std::string& id);
 
   /// The latest progress of a running job (fresher than the store's copy).
