@@ -7,20 +7,14 @@
 #include "cubepack/analysis/contact_types.hpp"
 #include "cubepack/snapshot.hpp"
 
+#include "support/tiny_world.hpp"
+
 using namespace cubepack;
 using namespace cubepack::analysis;
 
 namespace {
 
 constexpr double kEdge = 0.01;  // a (m)
-
-ShapeTemplate cubeTemplate() {
-  ShapeSpec spec;
-  spec.type = ShapeSpec::Type::Cube;
-  spec.sides = Vec3::Constant(kEdge);
-  spec.spheres_per_edge = 4;
-  return makeTemplate(spec, 2500, MassModel::Solid);
-}
 
 // Smallest gap between surface spheres of two placed cubes (negative: overlap) (m).
 double gap(const ShapeTemplate& t, const Vec3& xa, const Quat& qa, const Vec3& xb, const Quat& qb) {
@@ -40,24 +34,15 @@ double gap(const ShapeTemplate& t, const Vec3& xa, const Quat& qa, const Vec3& x
 // Cube A at the origin with orientation qa; cube B with orientation qb lowered from above at (bx, by) until its
 // deepest element overlap is 1e-4 a; one force evaluation; the contact types of the snapshot.
 ContactTypes pairOf(const Quat& qa, const Quat& qb, double bx = 0, double by = 0) {
-  const ShapeTemplate t = cubeTemplate();
+  const ShapeTemplate t = test_support::cube(kEdge, 2500, MassModel::Solid, 4);
   double lo = 0, hi = 3 * kEdge;
   for (int it = 0; it < 100; ++it) {
     const double z = 0.5 * (lo + hi);
     (gap(t, Vec3::Zero(), qa, Vec3(bx, by, z), qb) < -1e-4 * kEdge ? lo : hi) = z;
   }
-  SimulationSettings settings;
-  settings.gravity = Vec3::Zero();
-  settings.threads = 1;
-  Simulation sim(settings);
-  const int shape = sim.addShape(t);
-  BodyInit a, b;
-  a.shape = b.shape = shape;
-  a.orientation = qa;
-  b.orientation = qb;
-  b.position = Vec3(bx, by, hi);
-  sim.addBody(a);
-  sim.addBody(b);
+  test_support::TinyWorld sim(test_support::tinySettings(), t);
+  sim.add({.orientation = qa});
+  sim.add({.position = Vec3(bx, by, hi), .orientation = qb});
   sim.step();
   return contactTypes(takeSnapshot(sim, ContainerSpec{}, Vec3::Zero()));
 }

@@ -6,6 +6,8 @@
 #include "cubepack/analysis/packing_analysis.hpp"
 #include "cubepack/snapshot.hpp"
 
+#include "support/tiny_world.hpp"
+
 using namespace cubepack;
 using namespace cubepack::analysis;
 
@@ -18,24 +20,13 @@ constexpr double kOverlap = 1e-4;       // lattice spacing a (1 - kOverlap): fac
 // 11 x 11 x 11 cubes (n = 4 element spheres per edge) on a floor at z = 0 in a box of 11 a, with the element
 // contacts of a real force evaluation.
 Snapshot crystal() {
-  ShapeSpec spec;
-  spec.type = ShapeSpec::Type::Cube;
-  spec.sides = Vec3::Constant(kEdge);
-  spec.spheres_per_edge = 4;
-  SimulationSettings settings;
-  settings.gravity = Vec3::Zero();
+  SimulationSettings settings = test_support::tinySettings();
   settings.threads = 2;
-  Simulation sim(settings);
-  const int shape = sim.addShape(makeTemplate(spec, 2500, MassModel::Solid));
+  test_support::TinyWorld sim(settings, test_support::cube(kEdge, 2500, MassModel::Solid, 4));
   const double s = kEdge * (1 - kOverlap);
   for (int i = 0; i < kSide; ++i)
     for (int j = 0; j < kSide; ++j)
-      for (int k = 0; k < kSide; ++k) {
-        BodyInit b;
-        b.shape = shape;
-        b.position = Vec3((i - 5) * s, (j - 5) * s, 0.5 * kEdge + k * s);
-        sim.addBody(b);
-      }
+      for (int k = 0; k < kSide; ++k) sim.add({.position = Vec3((i - 5) * s, (j - 5) * s, 0.5 * kEdge + k * s)});
   sim.step();
   ContainerSpec box;
   box.width = box.depth = kSide * kEdge;

@@ -17,6 +17,8 @@
 #include "cubepack/shape.hpp"
 #include "cubepack/simulation.hpp"
 
+#include "support/tiny_world.hpp"
+
 namespace cubepack {
 namespace {
 
@@ -46,20 +48,11 @@ struct BedRecord {
 
 /// 20 spheres dropped into a box of five plane walls, run for 0.3 s with a record every 50 steps.
 BedRecord runBed(const Material& material) {
-  SimulationSettings settings;
-  settings.material = material;
-  settings.wall_material = material;
-  settings.gravity = Vec3(0, 0, -9.81);
   // Sphere-sphere contact at the largest speed (~1.3 m/s after falling) lasts ~1e-3 s: 2e-6 s gives ~500
   // steps per contact.
-  settings.time_step = 2e-6;
-  settings.threads = 1;
-  Simulation sim(settings);
-  ShapeSpec spec;
-  spec.type = ShapeSpec::Type::Sphere;
-  spec.radius = kRadius;
-  const int shape = sim.addShape(makeTemplate(spec, material.density, MassModel::Solid));
-  sim.addWall(PlaneWall{Vec3(0, 0, 0), Vec3(0, 0, 1), {}});
+  test_support::TinyWorld sim(test_support::tinySettings(material, 2e-6, Vec3(0, 0, -9.81)),
+                              test_support::solidSphere(kRadius, material.density));
+  sim.addFloor();
   sim.addWall(PlaneWall{Vec3(-kHalfWidth, 0, 0), Vec3(1, 0, 0), {}});
   sim.addWall(PlaneWall{Vec3(kHalfWidth, 0, 0), Vec3(-1, 0, 0), {}});
   sim.addWall(PlaneWall{Vec3(0, -kHalfWidth, 0), Vec3(0, 1, 0), {}});
@@ -70,14 +63,13 @@ BedRecord runBed(const Material& material) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> u(-1, 1);
   for (int k = 0; k < 20; ++k) {
-    BodyInit b;
-    b.shape = shape;
+    test_support::Start b;
     const int ix = k % 4, iy = (k / 4) % 5;
     b.position = Vec3((ix - 1.5) * 2.4 * kRadius + 0.1 * kRadius * u(rng),
                       (iy - 2) * 2.2 * kRadius + 0.05 * kRadius * u(rng), 0.01 + 0.002 * k);
     b.velocity = Vec3(u(rng), u(rng), u(rng)) * 0.5 / std::sqrt(3.0);
     b.angular_velocity = Vec3(u(rng), u(rng), u(rng)) * 100 / std::sqrt(3.0);
-    sim.addBody(b);
+    sim.add(b);
   }
 
   // Changes are measured against the initial kinetic + potential energy (potential m g z from the floor).
@@ -85,8 +77,7 @@ BedRecord runBed(const Material& material) {
   const double start = sim.kineticEnergy() + sim.potentialEnergy() + elasticEnergy(sim);
   double previous = start;
   BedRecord r;
-  while (sim.time() < 0.3) {
-    sim.run(50);
+  sim.runFor(0.3, 50, [&] {
     const double elastic = elasticEnergy(sim);
     const double now = sim.kineticEnergy() + sim.potentialEnergy() + elastic;
     r.worst_rise = std::max(r.worst_rise, (now - previous) / scale);
@@ -94,7 +85,7 @@ BedRecord runBed(const Material& material) {
     r.max_elastic = std::max(r.max_elastic, elastic / scale);
     previous = now;
     ++r.records;
-  }
+  });
   r.dissipated = (start - previous) / scale;
   return r;
 }

@@ -12,6 +12,8 @@
 #include "cubepack/shape.hpp"
 #include "cubepack/simulation.hpp"
 
+#include "support/tiny_world.hpp"
+
 namespace cubepack {
 namespace {
 
@@ -41,13 +43,7 @@ Axes sortAxes(const ShapeTemplate& body) {
   return a;
 }
 
-SimulationSettings freeSettings() {
-  SimulationSettings s;
-  s.gravity = Vec3::Zero();
-  s.time_step = kTimeStep;
-  s.threads = 1;
-  return s;
-}
+SimulationSettings freeSettings() { return test_support::tinySettings(Material{}, kTimeStep); }
 
 /// Angular velocity in the principal frame: orientation() maps shape frame -> world, shape_to_principal
 /// maps shape frame -> principal frame.
@@ -73,12 +69,8 @@ TEST(FreeRotation, BodyHasThreeDistinctMoments) {
 
 TEST(FreeRotation, EnergyAndAngularMomentumConserved) {
   const ShapeTemplate body = asymmetricBody();
-  Simulation sim(freeSettings());
-  const int shape = sim.addShape(body);
-  BodyInit b;
-  b.shape = shape;
-  b.angular_velocity = Vec3(0.6, -0.48, 0.64) * kOmega;  // a generic tumbling, |omega| = 100 rad/s
-  sim.addBody(b);
+  test_support::TinyWorld sim(freeSettings(), body);
+  sim.add({.angular_velocity = Vec3(0.6, -0.48, 0.64) * kOmega});  // a generic tumbling, |omega| = 100 rad/s
 
   // Independent values at t = 0 from the template's moments.
   const Vec3 wp = principalOmega(sim, body);
@@ -117,12 +109,8 @@ SpinHistory spinAbout(int axis, const ShapeTemplate& body) {
   const int k = ax.order[axis];
   Vec3 wp = Vec3::Constant(1e-3 * kOmega);
   wp[k] = kOmega;
-  Simulation sim(freeSettings());
-  const int shape = sim.addShape(body);
-  BodyInit b;
-  b.shape = shape;
-  b.angular_velocity = worldFromPrincipal(body, wp);
-  sim.addBody(b);
+  test_support::TinyWorld sim(freeSettings(), body);
+  sim.add({.angular_velocity = worldFromPrincipal(body, wp)});
   SpinHistory h;
   for (long s = 0; s < kSteps; s += 10) {
     sim.run(10);

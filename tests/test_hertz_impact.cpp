@@ -15,6 +15,8 @@
 #include "cubepack/shape.hpp"
 #include "cubepack/simulation.hpp"
 
+#include "support/tiny_world.hpp"
+
 namespace cubepack {
 namespace {
 
@@ -80,10 +82,7 @@ struct ImpactMeasurement {
 /// almost uniform (the Hertz force grows as t^(3/2)), so that interpolation is exact to O(dt^2).
 ImpactMeasurement runImpact(bool wall, double v, int steps_per_contact, const Material& wall_material = elasticMaterial()) {
   const Material material = elasticMaterial();
-  ShapeSpec spec;
-  spec.type = ShapeSpec::Type::Sphere;
-  spec.radius = kRadius;
-  const ShapeTemplate sphere = makeTemplate(spec, kDensity, MassModel::Solid);
+  const ShapeTemplate sphere = test_support::solidSphere(kRadius, kDensity);
   const double m = sphere.mass;
 
   const PairParameters pp = pairParameters(material, wall ? wall_material : material);
@@ -91,40 +90,14 @@ ImpactMeasurement runImpact(bool wall, double v, int steps_per_contact, const Ma
   const double m_bar = wall ? m : m / 2;
   const HertzPrediction ref = predict(pp.E_star, R_bar, m_bar, v);
 
-  SimulationSettings settings;
-  settings.material = material;
+  SimulationSettings settings = test_support::tinySettings(material, ref.duration / steps_per_contact);
   settings.wall_material = wall_material;
-  settings.gravity = Vec3::Zero();
-  settings.time_step = ref.duration / steps_per_contact;
-  settings.threads = 1;
-  const double dt = settings.time_step;
 
-  Simulation sim(settings);
-  const int shape = sim.addShape(sphere);
-  const double gap = 20 * v * dt;  // 20 steps of free flight before contact
-  if (wall) {
-    sim.addWall(PlaneWall{});  // z = 0, normal +z
-    BodyInit b;
-    b.shape = shape;
-    b.position = Vec3(0, 0, kRadius + gap);
-    b.velocity = Vec3(0, 0, -v);
-    sim.addBody(b);
-  } else {
-    BodyInit a, b;
-    a.shape = b.shape = shape;
-    a.position = Vec3(-kRadius - gap / 2, 0, 0);
-    b.position = Vec3(kRadius + gap / 2, 0, 0);
-    a.velocity = Vec3(v / 2, 0, 0);
-    b.velocity = Vec3(-v / 2, 0, 0);
-    sim.addBody(a);
-    sim.addBody(b);
-  }
-  auto overlap = [&]() {
-    return wall ? kRadius - sim.position(0).z() : 2 * kRadius - (sim.position(1).x() - sim.position(0).x());
-  };
+  test_support::TinyWorld sim(settings, sphere);
+  sim.addHeadOnImpact(wall, kRadius, v);
 
   ImpactMeasurement out;
-  double prev = overlap();
+  double prev = sim.impactOverlap();
   double prev_t = sim.time();
   bool in_contact = false, done = false;
   double t_in = 0, t_out = 0;
@@ -132,7 +105,7 @@ ImpactMeasurement runImpact(bool wall, double v, int steps_per_contact, const Ma
   long after = 0;
   for (long k = 0; k < max_steps && after < 20; ++k) {
     sim.step();
-    const double d = overlap();
+    const double d = sim.impactOverlap();
     const double t = sim.time();
     if (!in_contact && !done && d > 0) {
       in_contact = true;
@@ -154,7 +127,7 @@ ImpactMeasurement runImpact(bool wall, double v, int steps_per_contact, const Ma
   }
   EXPECT_TRUE(done) << "the impact did not end within " << max_steps << " steps";
   out.duration = t_out - t_in;
-  out.rebound_speed = wall ? sim.velocity(0).z() : sim.velocity(1).x() - sim.velocity(0).x();
+  out.rebound_speed = sim.separationSpeed();
 
   // 1% on delta_max, F_max and t_c: sampled every step with >= 500 steps per contact, the sampling error of
   // the maximum is ~(pi/N)^2/8 < 1e-5 and velocity Verlet's error O((pi/N)^2) < 4e-5, so 1% leaves room only

@@ -20,6 +20,8 @@
 #include "cubepack/shape.hpp"
 #include "cubepack/simulation.hpp"
 
+#include "support/tiny_world.hpp"
+
 namespace cubepack {
 namespace {
 
@@ -82,38 +84,18 @@ struct Rebound {
 
 /// Sphere hits the floor z = 0 moving (+v_t, 0, -v_n), no spin; returns the state once it has left.
 Rebound runOblique(const Material& material, double v_n, double v_t, CoulombLimit limit = CoulombLimit::Elastic) {
-  ShapeSpec spec;
-  spec.type = ShapeSpec::Type::Sphere;
-  spec.radius = kRadius;
-  const ShapeTemplate sphere = makeTemplate(spec, kDensity, MassModel::Solid);
+  const ShapeTemplate sphere = test_support::solidSphere(kRadius, kDensity);
   const PairParameters pp = pairParameters(material, material);
   const double delta_max = std::pow(15.0 * sphere.mass * v_n * v_n / (16.0 * pp.E_star * std::sqrt(kRadius)), 0.4);
   const double t_c = 2.943275 * delta_max / v_n;  // elastic contact time (s)
 
-  SimulationSettings settings;
-  settings.material = material;
-  settings.wall_material = material;
-  settings.gravity = Vec3::Zero();
+  // 2000 steps per contact: the Coulomb impulse is sampled to < 1e-3.
+  SimulationSettings settings = test_support::tinySettings(material, t_c / 2000);
   settings.coulomb_limit = limit;
-  settings.time_step = t_c / 2000;  // 2000 steps per contact: the Coulomb impulse is sampled to < 1e-3
-  settings.threads = 1;
-  Simulation sim(settings);
-  const int shape = sim.addShape(sphere);
-  sim.addWall(PlaneWall{});
-  BodyInit b;
-  b.shape = shape;
-  b.position = Vec3(0, 0, kRadius + 20 * v_n * settings.time_step);
-  b.velocity = Vec3(v_t, 0, -v_n);
-  sim.addBody(b);
-  bool touched = false;
-  long apart = 0;
-  for (long k = 0; k < 8000 && apart < 20; ++k) {
-    sim.step();
-    const double d = kRadius - sim.position(0).z();
-    if (d > 0) touched = true;
-    if (touched && d < 0) ++apart;
-  }
-  EXPECT_TRUE(touched && apart >= 20) << "the impact did not finish";
+  test_support::TinyWorld sim(settings, sphere);
+  sim.addFloor();
+  sim.addFloorImpact(kRadius, Vec3(v_t, 0, -v_n));
+  EXPECT_TRUE(sim.runThroughImpact(8000)) << "the impact did not finish";
   return {sim.velocity(0), sim.angularVelocity(0), sim.bodyMass(0)};
 }
 

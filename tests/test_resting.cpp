@@ -12,6 +12,8 @@
 #include "cubepack/shape.hpp"
 #include "cubepack/simulation.hpp"
 
+#include "support/tiny_world.hpp"
+
 namespace cubepack {
 namespace {
 
@@ -19,18 +21,12 @@ constexpr double kEdge = 0.01;  // cube edge a (m)
 constexpr double kG = 9.81;     // (m/s^2)
 
 ShapeTemplate defaultCube() {
-  ShapeSpec spec;  // n = 4, r = a/6
-  spec.type = ShapeSpec::Type::Cube;
-  spec.sides = Vec3::Constant(kEdge);
-  return makeTemplate(spec, Material{}.density, MassModel::Union);
+  return test_support::cube(kEdge, Material{}.density, MassModel::Union);  // n = 4, r = a/6
 }
 
 SimulationSettings defaultSettings() {
-  SimulationSettings s;  // default material E = 1e7 Pa, c_n = c_t = 0.3, mu_s = 0.3, mu_r = 0.002
-  s.gravity = Vec3(0, 0, -kG);
-  s.time_step = 1e-5;  // (s)
-  s.threads = 1;
-  return s;
+  // The default material E = 1e7 Pa, c_n = c_t = 0.3, mu_s = 0.3, mu_r = 0.002; time step 1e-5 s.
+  return test_support::tinySettings(Material{}, 1e-5, Vec3(0, 0, -kG));
 }
 
 /// cos of the angle between z and the body axis nearest to it. The cube's faces are normal to its shape-frame
@@ -56,15 +52,10 @@ TEST(Resting, DroppedCubeSettlesOnAFace) {
   const ShapeTemplate cube = defaultCube();
   std::mt19937_64 rng(20240601);
   for (int drop = 0; drop < 3; ++drop) {
-    Simulation sim(defaultSettings());
-    const int shape = sim.addShape(cube);
-    sim.addWall(PlaneWall{});
-    BodyInit b;
-    b.shape = shape;
-    b.position = Vec3(0, 0, 0.03);
-    b.orientation = randomOrientation(rng);
-    sim.addBody(b);
-    sim.run(100000);
+    test_support::TinyWorld sim(defaultSettings(), cube);
+    sim.addFloor();
+    sim.add({.position = Vec3(0, 0, 0.03), .orientation = randomOrientation(rng)});
+    sim.runFor(1.0);
     const double m = sim.bodyMass(0);
     const double tilt_deg = std::acos(std::min(1.0, nearestAxisCos(sim.orientation(0)))) * 180 / kPi;
     const double height = sim.position(0).z();
@@ -87,25 +78,22 @@ TEST(Resting, ColumnOfFiveCubesStandsStill) {
   // to 0.2 degrees about a random axis. After 0.5 s every cube's horizontal drift from its start is below 1%
   // of a and the column has not toppled: axes within 1 degree of z, heights each within 1% of (k + 1/2) a.
   const ShapeTemplate cube = defaultCube();
-  Simulation sim(defaultSettings());
-  const int shape = sim.addShape(cube);
-  sim.addWall(PlaneWall{});
+  test_support::TinyWorld sim(defaultSettings(), cube);
+  sim.addFloor();
   const int n = 5;
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<Vec3> start;
   for (int k = 0; k < n; ++k) {
-    BodyInit b;
-    b.shape = shape;
+    test_support::Start b;
     b.position = Vec3(0.002 * kEdge * u(rng), 0.002 * kEdge * u(rng), (k + 0.5) * kEdge + (k + 1) * 1e-6);
     const Vec3 axis = Vec3(u(rng), u(rng), u(rng)).normalized();
     b.orientation = Quat(Eigen::AngleAxisd(0.2 * kPi / 180 * std::abs(u(rng)), axis));
     start.push_back(b.position);
-    sim.addBody(b);
+    sim.add(b);
   }
   double worst_drift = 0, worst_tilt = 0;
-  for (int block = 0; block < 50; ++block) {  // 0.5 s, checked every 0.01 s
-    sim.run(1000);
+  sim.runFor(0.5, 1000, [&] {  // checked every 0.01 s
     for (int k = 0; k < n; ++k) {
       const Vec3 dx = sim.position(k) - start[k];
       const double drift = std::hypot(dx.x(), dx.y());
@@ -113,7 +101,7 @@ TEST(Resting, ColumnOfFiveCubesStandsStill) {
       worst_drift = std::max(worst_drift, drift);
       worst_tilt = std::max(worst_tilt, tilt);
     }
-  }
+  });
   for (int k = 0; k < n; ++k) {
     const Vec3 x = sim.position(k);
     const Vec3 dx = x - start[k];

@@ -16,6 +16,8 @@
 #include "cubepack/shape.hpp"
 #include "cubepack/simulation.hpp"
 
+#include "support/tiny_world.hpp"
+
 namespace cubepack {
 namespace {
 
@@ -59,10 +61,7 @@ Material dampedMaterial() {
 
 /// Head-on impact at approach speed v; returns separation speed / v, measured once the bodies are apart.
 double measureRestitution(const Material& material, bool wall, double v) {
-  ShapeSpec spec;
-  spec.type = ShapeSpec::Type::Sphere;
-  spec.radius = kRadius;
-  const ShapeTemplate sphere = makeTemplate(spec, kDensity, MassModel::Solid);
+  const ShapeTemplate sphere = test_support::solidSphere(kRadius, kDensity);
   const double m = sphere.mass;
   const PairParameters pp = pairParameters(material, material);
   const double R_bar = wall ? kRadius : kRadius / 2;
@@ -72,47 +71,10 @@ double measureRestitution(const Material& material, bool wall, double v) {
   const double delta_max = std::pow(15.0 * m_bar * v * v / (16.0 * pp.E_star * std::sqrt(R_bar)), 0.4);
   const double t_c = 2.943275 * delta_max / v;
 
-  SimulationSettings settings;
-  settings.material = material;
-  settings.wall_material = material;
-  settings.gravity = Vec3::Zero();
-  settings.time_step = t_c / 1000;
-  settings.threads = 1;
-  const double dt = settings.time_step;
-  Simulation sim(settings);
-  const int shape = sim.addShape(sphere);
-  const double gap = 20 * v * dt;
-  if (wall) {
-    sim.addWall(PlaneWall{});
-    BodyInit b;
-    b.shape = shape;
-    b.position = Vec3(0, 0, kRadius + gap);
-    b.velocity = Vec3(0, 0, -v);
-    sim.addBody(b);
-  } else {
-    BodyInit a, b;
-    a.shape = b.shape = shape;
-    a.position = Vec3(-kRadius - gap / 2, 0, 0);
-    b.position = Vec3(kRadius + gap / 2, 0, 0);
-    a.velocity = Vec3(v / 2, 0, 0);
-    b.velocity = Vec3(-v / 2, 0, 0);
-    sim.addBody(a);
-    sim.addBody(b);
-  }
-  auto overlap = [&]() {
-    return wall ? kRadius - sim.position(0).z() : 2 * kRadius - (sim.position(1).x() - sim.position(0).x());
-  };
-  bool touched = false;
-  long apart = 0;
-  for (long k = 0; k < 4000 && apart < 20; ++k) {
-    sim.step();
-    const double d = overlap();
-    if (d > 0) touched = true;
-    if (touched && d < 0) ++apart;
-  }
-  EXPECT_TRUE(touched && apart >= 20) << "the collision did not finish";
-  const double separation = wall ? sim.velocity(0).z() : sim.velocity(1).x() - sim.velocity(0).x();
-  return separation / v;
+  test_support::TinyWorld sim(test_support::tinySettings(material, t_c / 1000), sphere);
+  sim.addHeadOnImpact(wall, kRadius, v);
+  EXPECT_TRUE(sim.runThroughImpact(4000)) << "the collision did not finish";
+  return sim.separationSpeed() / v;
 }
 
 TEST(Restitution, ReferenceIntegratorConverged) {

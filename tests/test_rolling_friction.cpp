@@ -15,6 +15,8 @@
 #include "cubepack/shape.hpp"
 #include "cubepack/simulation.hpp"
 
+#include "support/tiny_world.hpp"
+
 namespace cubepack {
 namespace {
 
@@ -41,10 +43,7 @@ TEST(RollingFriction, SphereDeceleratesAtFiveSeventhsMuRG) {
   material.rolling_friction = mu_r;
   material.restitution.reset();
 
-  ShapeSpec spec;
-  spec.type = ShapeSpec::Type::Sphere;
-  spec.radius = kRadius;
-  const ShapeTemplate sphere = makeTemplate(spec, kDensity, MassModel::Solid);
+  const ShapeTemplate sphere = test_support::solidSphere(kRadius, kDensity);
   const double m = sphere.mass;
 
   // Start at the static Hertz overlap, m g = (4/3) E* sqrt(R) delta^(3/2): delta_s = 8.5 um = 0.17% of R,
@@ -52,35 +51,24 @@ TEST(RollingFriction, SphereDeceleratesAtFiveSeventhsMuRG) {
   const PairParameters pp = pairParameters(material, material);
   const double delta_s = std::pow(m * kG / ((4.0 / 3.0) * pp.E_star * std::sqrt(kRadius)), 2.0 / 3.0);
 
-  SimulationSettings settings;
-  settings.material = material;
-  settings.wall_material = material;
-  settings.gravity = Vec3(0, 0, -kG);
   // The resting contact's normal period 2 pi sqrt(m/k), k = (3/2) F/delta_s, is 4.8 ms: 1e-5 s resolves
   // it (and the tangential spring, of like stiffness) with ~500 steps.
-  settings.time_step = 1e-5;
-  settings.threads = 1;
-  Simulation sim(settings);
-  const int shape = sim.addShape(sphere);
-  sim.addWall(PlaneWall{});
+  test_support::TinyWorld sim(test_support::tinySettings(material, 1e-5, Vec3(0, 0, -kG)), sphere);
+  sim.addFloor();
   const double v0 = 0.05;  // (m/s): with a = 0.070 m/s^2 the sphere stops after 0.71 s
-  BodyInit b;
-  b.shape = shape;
-  b.position = Vec3(0, 0, kRadius - delta_s);
-  b.velocity = Vec3(v0, 0, 0);
-  b.angular_velocity = Vec3(0, v0 / kRadius, 0);  // rolling on +x: omega along +y
-  sim.addBody(b);
+  sim.add({.position = Vec3(0, 0, kRadius - delta_s),
+           .velocity = Vec3(v0, 0, 0),
+           .angular_velocity = Vec3(0, v0 / kRadius, 0)});  // rolling on +x: omega along +y
 
   // The first 0.1 s lets the tangential spring load (its transient is damped within a few ms); the slope is
   // fitted over 0.1-0.5 s, while v falls from 0.043 to 0.015 m/s, well before the stop.
   std::vector<double> t, v, slip;
-  while (sim.time() < 0.5) {
-    sim.run(100);
-    if (sim.time() < 0.1) continue;
+  sim.runFor(0.5, 100, [&] {
+    if (sim.time() < 0.1) return;
     t.push_back(sim.time());
     v.push_back(sim.velocity(0).x());
     slip.push_back(sim.velocity(0).x() - sim.angularVelocity(0).y() * kRadius);
-  }
+  });
   const double a_measured = -slope(t, v);
   const double a_expected = 5.0 / 7.0 * mu_r * kG;
   double max_slip = 0;
