@@ -16,6 +16,7 @@
 #include "cubepack/jobs/explicit_job_runner.hpp"
 
 #include "cli_support.hpp"
+#include "support/temp_folder.hpp"
 
 namespace {
 
@@ -23,18 +24,8 @@ using namespace cli_support;
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-class Cli : public testing::Test {
+class Cli : public test_support::TempFolderTest {
  protected:
-  void SetUp() override {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("cubepack-cli-" + std::to_string(getpid()) + "-" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-
   /// Run `cubepack ARGS` in the test's folder, with `environment` ("NAME=value ...") set.
   Outcome cubepack(const std::string& args, const std::string& environment = "") {
     return runIn(dir_, CUBEPACK_BINARY, args, environment);
@@ -46,8 +37,6 @@ class Cli : public testing::Test {
     return path;
   }
   fs::path write(const std::string& name, const json& job) { return writeText(name, job.dump(2)); }
-
-  fs::path dir_;
 };
 
 json sphere(double radius) { return {{"type", "sphere"}, {"radius", radius}}; }

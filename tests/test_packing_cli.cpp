@@ -17,6 +17,7 @@
 #include "cubepack/io/result_file.hpp"
 
 #include "cli_support.hpp"
+#include "support/temp_folder.hpp"
 
 namespace {
 
@@ -26,18 +27,8 @@ using nlohmann::json;
 
 bool contains(const std::string& text, const std::string& word) { return text.find(word) != std::string::npos; }
 
-class PackingCli : public testing::Test {
+class PackingCli : public test_support::TempFolderTest {
  protected:
-  void SetUp() override {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("cubepack-packing-cli-" + std::to_string(getpid()) + "-" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-
   /// Run `cubepack ARGS` in the test's folder.
   Outcome cubepack(const std::string& args) { return runIn(dir_, CUBEPACK_BINARY, args); }
 
@@ -46,8 +37,6 @@ class PackingCli : public testing::Test {
     std::ofstream(path) << job.dump(2);
     return path;
   }
-
-  fs::path dir_;
 };
 
 /// A few cubes of 10 mm with 27 element spheres each, briefly vibrated: a run of a few seconds.

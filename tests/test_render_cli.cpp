@@ -14,6 +14,7 @@
 #include "cubepack/render/png_bytes.hpp"
 
 #include "cli_support.hpp"
+#include "support/temp_folder.hpp"
 
 namespace {
 
@@ -38,20 +39,9 @@ json tinyJob() {
                 "png": { "color_by": "cn", "width": 400, "height": 300, "snapshots": true } } })");
 }
 
-class RenderCli : public testing::Test {
+class RenderCli : public test_support::TempFolderTest {
  protected:
-  void SetUp() override {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("cubepack-render-cli-" + std::to_string(getpid()) + "-" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
   Outcome cubepack(const std::string& args) { return runIn(dir_, CUBEPACK_BINARY, args, "env -u DISPLAY"); }
-
-  fs::path dir_;
 };
 
 // One job serves both checks: it takes seconds.

@@ -17,6 +17,7 @@
 #include "cubepack/analysis/ipf_color.hpp"
 #include "cubepack/render/pvd_file.hpp"
 #include "cubepack/render/vtu_file.hpp"
+#include "support/temp_folder.hpp"
 
 using namespace cubepack;
 using namespace cubepack::render;
@@ -41,17 +42,11 @@ nlohmann::json runPython(const fs::path& dir, const std::string& script) {
   return nlohmann::json::parse(text.str());
 }
 
-class RenderVtu : public ::testing::Test {
+class RenderVtu : public test_support::TempFolderTest {
  protected:
   void SetUp() override {
     if (!pythonHasVtk()) GTEST_SKIP() << kPython << " has no vtk module (Debian package python3-vtk9)";
-    dir_ = fs::temp_directory_path() / ("cubepack_vtu_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
   }
-  void TearDown() override {
-    if (!dir_.empty()) fs::remove_all(dir_);
-  }
-  fs::path dir_;
 };
 
 // Reads a .vtu and prints what the checks need as JSON.

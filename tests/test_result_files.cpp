@@ -16,6 +16,7 @@
 #include "cubepack/io/series_csv.hpp"
 #include "cubepack/jobs/summary_json.hpp"
 #include "cubepack/vibrated_packing.hpp"
+#include "support/temp_folder.hpp"
 
 namespace cubepack {
 namespace {
@@ -50,12 +51,6 @@ PackingJob smallJob() {
 }
 
 constexpr const char* kJobJson = R"({"name":"small","particle":{"type":"cube","a":0.01},"count":20})";
-
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "cubepack_test_result_files";
-  fs::create_directories(dir);
-  return dir / name;
-}
 
 bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
@@ -208,6 +203,7 @@ const PackingRun& sharedRun() {
 }
 
 TEST(CheckpointFile, RoundTripIsBitwiseExact) {
+  const test_support::TempFolder dir;
   const PackingRun& run = sharedRun();
   const Checkpoint& original = run.checkpoint;
   // The state is worth checkpointing: vibrating, with bodies touching each other and the walls.
@@ -215,7 +211,7 @@ TEST(CheckpointFile, RoundTripIsBitwiseExact) {
   ASSERT_FALSE(original.dynamics.pair_history.empty());
   ASSERT_FALSE(original.dynamics.wall_history.empty());
 
-  const fs::path path = scratch("checkpoint.h5");
+  const fs::path path = dir / "checkpoint.h5";
   writeCheckpoint(path, original);
   EXPECT_FALSE(fs::exists(fs::path(path.string() + ".tmp")));
   const Checkpoint read = readCheckpoint(path);
@@ -237,8 +233,9 @@ TEST(CheckpointFile, RoundTripIsBitwiseExact) {
 }
 
 TEST(CheckpointFile, RestoredRunContinuesBitForBit) {
+  const test_support::TempFolder dir;
   const PackingRun& run = sharedRun();
-  const fs::path path = scratch("checkpoint_restore.h5");
+  const fs::path path = dir / "checkpoint_restore.h5";
   writeCheckpoint(path, run.checkpoint);
   const Checkpoint read = readCheckpoint(path);
 
@@ -255,8 +252,9 @@ TEST(CheckpointFile, RestoredRunContinuesBitForBit) {
 }
 
 TEST(CheckpointFile, EmptyStateRoundTrips) {
+  const test_support::TempFolder dir;
   Checkpoint empty;  // no bodies, no contacts, no records, empty strings
-  const fs::path path = scratch("checkpoint_empty.h5");
+  const fs::path path = dir / "checkpoint_empty.h5";
   writeCheckpoint(path, empty);
   const Checkpoint read = readCheckpoint(path);
   expectSameDynamics(read.dynamics, empty.dynamics);
@@ -266,7 +264,8 @@ TEST(CheckpointFile, EmptyStateRoundTrips) {
 }
 
 TEST(CheckpointFile, MissingOrCorruptFileIsAClearError) {
-  const fs::path missing = scratch("no_such_checkpoint.h5");
+  const test_support::TempFolder dir;
+  const fs::path missing = dir / "no_such_checkpoint.h5";
   fs::remove(missing);
   try {
     (void)readCheckpoint(missing);
@@ -276,14 +275,14 @@ TEST(CheckpointFile, MissingOrCorruptFileIsAClearError) {
     EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos) << e.what();
   }
 
-  const fs::path garbage = scratch("garbage_checkpoint.h5");
+  const fs::path garbage = dir / "garbage_checkpoint.h5";
   std::ofstream(garbage) << "not hdf5 at all";
   EXPECT_THROW((void)readCheckpoint(garbage), std::runtime_error);
 
   // A truncated checkpoint (as a kill mid-write would leave without the atomic rename).
-  const fs::path whole = scratch("whole_checkpoint.h5");
+  const fs::path whole = dir / "whole_checkpoint.h5";
   writeCheckpoint(whole, sharedRun().checkpoint);
-  const fs::path truncated = scratch("truncated_checkpoint.h5");
+  const fs::path truncated = dir / "truncated_checkpoint.h5";
   fs::copy_file(whole, truncated, fs::copy_options::overwrite_existing);
   fs::resize_file(truncated, fs::file_size(whole) / 2);
   try {
@@ -294,7 +293,7 @@ TEST(CheckpointFile, MissingOrCorruptFileIsAClearError) {
   }
 
   // A result file is not a checkpoint.
-  const fs::path result = scratch("not_a_checkpoint.h5");
+  const fs::path result = dir / "not_a_checkpoint.h5";
   writeResultFile(result, {kJobJson, "", sharedRun().end_snapshot, {}, {}});
   try {
     (void)readCheckpoint(result);
@@ -305,8 +304,9 @@ TEST(CheckpointFile, MissingOrCorruptFileIsAClearError) {
 }
 
 TEST(ResultFile, RoundTripGivesTheSnapshotAndSeries) {
+  const test_support::TempFolder dir;
   const PackingRun& run = sharedRun();
-  const fs::path path = scratch("result.h5");
+  const fs::path path = dir / "result.h5";
   ResultFile result{kJobJson, "", run.end_snapshot, run.series, run.checkpoint};
   writeResultFile(path, result, {run.final_packing, run.loose});
 
@@ -327,13 +327,14 @@ TEST(ResultFile, RoundTripGivesTheSnapshotAndSeries) {
 }
 
 TEST(ResultFile, H5pyReadsIt) {
+  const test_support::TempFolder dir;
   if (std::system("/usr/bin/python3 -c 'import h5py' > /dev/null 2>&1") != 0)
     GTEST_SKIP() << "/usr/bin/python3 has no h5py (scripts/setup.sh installs python3-h5py)";
   const PackingRun& run = sharedRun();
-  const fs::path path = scratch("result_h5py.h5");
+  const fs::path path = dir / "result_h5py.h5";
   writeResultFile(path, {kJobJson, "", run.end_snapshot, run.series, {}}, {run.final_packing, run.loose});
 
-  const fs::path script = scratch("read_result.py");
+  const fs::path script = dir / "read_result.py";
   std::ofstream(script) << R"(import json, sys
 import h5py
 with h5py.File(sys.argv[1], "r") as f:
@@ -367,7 +368,8 @@ with h5py.File(sys.argv[1], "r") as f:
 }
 
 TEST(ResultFile, MissingFileIsAClearError) {
-  const fs::path missing = scratch("no_such_result.h5");
+  const test_support::TempFolder dir;
+  const fs::path missing = dir / "no_such_result.h5";
   fs::remove(missing);
   try {
     (void)readResultFile(missing);
@@ -378,6 +380,7 @@ TEST(ResultFile, MissingFileIsAClearError) {
 }
 
 TEST(SeriesCsv, RoundTripIsExact) {
+  const test_support::TempFolder dir;
   std::vector<ProgressRecord> series = sharedRun().series;
   ProgressRecord awkward;
   awkward.step = 123456789012L;
@@ -391,7 +394,7 @@ TEST(SeriesCsv, RoundTripIsExact) {
   awkward.container_displacement = Vec3(-1e-300, 2.5e-17, std::nextafter(1.0, 2.0));
   series.push_back(awkward);
 
-  const fs::path path = scratch("series.csv");
+  const fs::path path = dir / "series.csv";
   writeSeriesCsv(path, series);
   const std::vector<ProgressRecord> read = readSeriesCsv(path);
   ASSERT_EQ(read.size(), series.size());
@@ -406,7 +409,8 @@ TEST(SeriesCsv, RoundTripIsExact) {
 }
 
 TEST(SeriesCsv, AppendedRowsAreOnDiskAtOnce) {
-  const fs::path path = scratch("series_append.csv");
+  const test_support::TempFolder dir;
+  const fs::path path = dir / "series_append.csv";
   SeriesCsvWriter writer(path);
   const std::vector<ProgressRecord>& series = sharedRun().series;
   writer.append(series[0]);

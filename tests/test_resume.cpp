@@ -25,6 +25,7 @@
 #include "cubepack/io/result_file.hpp"
 
 #include "cli_support.hpp"
+#include "support/temp_folder.hpp"
 
 extern char** environ;
 
@@ -54,18 +55,8 @@ std::size_t bitDifferences(const std::vector<Item>& a, const std::vector<Item>& 
   return n;
 }
 
-class Resume : public testing::Test {
+class Resume : public test_support::TempFolderTest {
  protected:
-  void SetUp() override {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("cubepack-resume-" + std::to_string(getpid()) + "-" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(dir_);
-  }
-
   /// Start `cubepack ARGS` as a child process, its stdout and stderr into `name`.out and `name`.err in the
   /// test's folder; returns its pid.
   pid_t start(const std::vector<std::string>& args, const std::string& name) {
@@ -106,8 +97,6 @@ class Resume : public testing::Test {
     std::ofstream(path) << job.dump(2);
     return path;
   }
-
-  fs::path dir_;
 };
 
 /// 60 cubes of 10 mm (27 element spheres each) in a 5a x 5a box, 20 cycles at Gamma = 2, f = 50 Hz, a
