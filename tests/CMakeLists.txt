@@ -1,8 +1,29 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Every tests/test_*.cpp is one test executable linked against the whole project; its cases are
-# registered with CTest one by one.
+# Every tests/test_*.cpp is one test executable, its cases registered with CTest one by one. Each links only
+# the layer it tests, with what that layer stands on: an engine test builds without VTK, HDF5 or SQLite.
+# The layers, lowest first, and what a test of each links ("all", the top, is everything there is):
+set(CUBEPACK_TEST_LINK_engine cubepack_engine)
+set(CUBEPACK_TEST_LINK_io cubepack_io)
+set(CUBEPACK_TEST_LINK_render cubepack_render)
+set(CUBEPACK_TEST_LINK_jobs cubepack_jobs)
+set(CUBEPACK_TEST_LINK_server cubepack_server PkgConfig::HTTPLIB)
+set(CUBEPACK_TEST_LINK_cli cubepack_cli)
+set(CUBEPACK_TEST_LINK_all cubepack_cli PkgConfig::HTTPLIB)
+# The tests of each layer. test_server_*.cpp are the server's; a test named nowhere is of layer "all", so that
+# a new file builds whatever it uses until it is listed here.
+set(CUBEPACK_TESTS_engine
+  test_analysis_contact_types test_analysis_crystal test_analysis_random test_energy_balance test_free_rotation
+  test_hertz_impact test_mass_properties test_neighbor_grid test_oblique_impact test_resting test_restitution
+  test_rolling_friction)
+set(CUBEPACK_TESTS_io)  # none of its own: test_result_files checks summary.json too, the job layer's
+set(CUBEPACK_TESTS_render test_render_image test_render_vtu)
+set(CUBEPACK_TESTS_jobs test_job_config test_result_files)
+set(CUBEPACK_TESTS_cli test_cli test_packing_cli test_render_cli test_resume)
+# Tests of these layers run the cubepack executable (CUBEPACK_BINARY): it is built before them.
+set(CUBEPACK_TEST_LAYERS_RUNNING_CUBEPACK server cli all)
+
 # Sanitizer build: Mesa's software OpenGL keeps per-process allocations until exit; those (and only those) are
 # not reported as leaks. Tests that run the cubepack executable pass the setting on to it.
 set(CUBEPACK_TEST_ENVIRONMENT "")
@@ -13,23 +34,22 @@ endif()
 file(GLOB CUBEPACK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${CUBEPACK_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
+  set(layer all)
+  if(name MATCHES "^test_server_")
+    set(layer server)
+  endif()
+  foreach(candidate engine io render jobs cli)
+    if(name IN_LIST CUBEPACK_TESTS_${candidate})
+      set(layer ${candidate})
+    endif()
+  endforeach()
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE cubepack_engine GTest::gtest GTest::gtest_main)
-  if(TARGET cubepack_io)
-    target_link_libraries(${name} PRIVATE cubepack_io)
+  target_link_libraries(${name} PRIVATE ${CUBEPACK_TEST_LINK_${layer}} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE CUBEPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  if(layer IN_LIST CUBEPACK_TEST_LAYERS_RUNNING_CUBEPACK)
+    target_compile_definitions(${name} PRIVATE CUBEPACK_BINARY="$<TARGET_FILE_DIR:cubepack>/cubepack")
+    add_dependencies(${name} cubepack)
   endif()
-  if(TARGET cubepack_render)
-    target_link_libraries(${name} PRIVATE cubepack_render)
-  endif()
-  if(TARGET cubepack_cli)
-    target_link_libraries(${name} PRIVATE cubepack_cli cubepack_jobs)
-  endif()
-  if(TARGET cubepack_server)
-    target_link_libraries(${name} PRIVATE cubepack_server PkgConfig::HTTPLIB)
-  endif()
-  target_compile_definitions(${name} PRIVATE
-    CUBEPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    CUBEPACK_BINARY="$<TARGET_FILE_DIR:cubepack>/cubepack")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 ENVIRONMENT "${CUBEPACK_TEST_ENVIRONMENT}")
 endforeach()
 
