@@ -2,7 +2,6 @@
 // Small worlds built by hand for the physics tests: a sphere or a cube or two, maybe a floor, run for a while.
 #include <algorithm>
 #include <cmath>
-#include <utility>
 
 #include "cubepack/material.hpp"
 #include "cubepack/shape.hpp"
@@ -100,7 +99,7 @@ class TinyWorld : public cubepack::Simulation {
   /// That impact's overlap, from the body positions alone (m; negative while apart).
   double impactOverlap() const {
     return impact_on_floor_ ? impact_radius_ - position(0).z()
-                          : 2 * impact_radius_ - (position(1).x() - position(0).x());
+                            : 2 * impact_radius_ - (position(1).x() - position(0).x());
   }
   /// That impact's speed of separation (m/s; negative while closing).
   double separationSpeed() const {
