@@ -52,16 +52,8 @@ void sphereWallForces(Simulation::State& s, double& max_overlap) {
   const long contacts = static_cast<long>(s.wc_sphere.size());
   if (contacts == 0) return;
   const double dt = s.settings.time_step;
-  const std::size_t walls = s.walls.size();
-  // Kept in the state so the step allocates nothing.
-  std::vector<Vec3>& shift = s.wall_shift_now;
-  std::vector<Vec3>& wall_velocity = s.wall_velocity_now;
-  shift.resize(walls);
-  wall_velocity.resize(walls);
-  for (std::size_t k = 0; k < walls; ++k) {
-    shift[k] = s.wallDisplacement(int(k), s.time);
-    wall_velocity[k] = s.wallVelocity(int(k), s.time);
-  }
+  const std::vector<Vec3>& shift = s.wall_shift_now;  // moveWalls
+  const std::vector<Vec3>& wall_velocity = s.wall_velocity_now;
   double largest = 0;
 #pragma omp parallel for num_threads(s.threads) schedule(static) reduction(max : largest) if (contacts >= kParallelItems)
   for (long c = 0; c < contacts; ++c) {

@@ -41,8 +41,7 @@ void buildWallCandidates(Simulation::State& s) {
     s.wc_out.clear();
     return;
   }
-  std::vector<Vec3> shift(walls);
-  for (int k = 0; k < walls; ++k) shift[k] = s.wallDisplacement(k, s.time);
+  const std::vector<Vec3>& shift = s.wall_shift_now;  // moveWalls
 
   const int nt = n >= kParallelItems ? s.threads : 1;
   std::vector<std::vector<int>> block(nt);
@@ -100,7 +99,7 @@ bool listsNeedRebuild(const Simulation::State& s) {
   const double moved = s.max_moved;
   double wall_moved = 0;
   for (std::size_t k = 0; k < s.walls.size(); ++k)
-    wall_moved = std::max(wall_moved, s.walls[k].approach(s.wallDisplacement(int(k), s.time) - s.wall_shift_at_build[k]));
+    wall_moved = std::max(wall_moved, s.walls[k].approach(s.wall_shift_now[k] - s.wall_shift_at_build[k]));
   // A sphere-sphere gap shrinks by at most twice the largest sphere displacement, a sphere-wall gap by the
   // displacement plus the wall's.
   return 2 * moved >= s.skin_length || moved + wall_moved >= s.skin_length;
@@ -157,8 +156,7 @@ void rebuildContactLists(Simulation::State& s) {
 
   s.s_pos_at_build = s.s_pos;
   s.max_moved = 0;
-  s.wall_shift_at_build.resize(s.walls.size());
-  for (std::size_t k = 0; k < s.walls.size(); ++k) s.wall_shift_at_build[k] = s.wallDisplacement(int(k), s.time);
+  s.wall_shift_at_build = s.wall_shift_now;
   s.list_current = true;
   ++s.stats.neighbor_rebuilds;
   s.stats.pair_count = static_cast<long>(s.pairs.size() + s.wc_sphere.size());

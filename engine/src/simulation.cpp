@@ -93,6 +93,7 @@ int Simulation::addWall(const PlaneWall& wall) {
   w.direction = wall.normal.normalized();
   w.motion = checkedMotion(wall.motion);
   s_->walls.push_back(w);
+  moveWalls(*s_);
   s_->list_current = false;
   s_->forces_current = false;
   return static_cast<int>(s_->walls.size()) - 1;
@@ -108,6 +109,7 @@ int Simulation::addWall(const CylinderWall& wall) {
   w.radius = wall.radius;
   w.motion = checkedMotion(wall.motion);
   s_->walls.push_back(w);
+  moveWalls(*s_);
   s_->list_current = false;
   s_->forces_current = false;
   return static_cast<int>(s_->walls.size()) - 1;
@@ -117,6 +119,7 @@ void Simulation::setContainerMotion(const ContainerMotion& motion) {
   ContainerMotion m = motion;
   for (SinusoidalMotion& term : m.terms) term = checkedMotion(term);
   s_->container = m;
+  moveWalls(*s_);
   s_->forces_current = false;
 }
 
@@ -197,7 +200,7 @@ std::vector<ContactRecord> Simulation::contacts() const {
     c.body_i = s.s_body[i];
     c.body_j = -1 - s.wc_wall[k];
     c.sphere_i = s.s_element[i];
-    c.overlap = s.walls[s.wc_wall[k]].overlap(s.wallDisplacement(s.wc_wall[k], s.time), s.s_pos[i], s.s_radius[i], c.normal);
+    c.overlap = s.walls[s.wc_wall[k]].overlap(s.wall_shift_now[s.wc_wall[k]], s.s_pos[i], s.s_radius[i], c.normal);
     c.point = s.s_pos[i] + (s.s_radius[i] - 0.5 * c.overlap) * c.normal;
     c.force = s.wc_out[k].force_i;
     out.push_back(c);
@@ -219,7 +222,7 @@ Simulation::Overlap Simulation::largestOverlap() {
       if (fraction > worst.fraction) worst = {fraction, s.s_body[i], s.s_body[j]};
     }
   for (int k = 0; k < wallCount(); ++k) {
-    const Vec3 shift = s.wallDisplacement(k, s.time);
+    const Vec3& shift = s.wall_shift_now[k];
     for (int i = 0; i < s.sphereCount(); ++i) {
       Vec3 normal;
       const double fraction = s.walls[k].overlap(shift, s.s_pos[i], s.s_radius[i], normal) / s.s_radius[i];
@@ -268,6 +271,7 @@ void Simulation::restoreDynamicState(const DynamicState& d) {
     throw std::invalid_argument("checkpoint does not match the job's bodies");
   s.time = d.time;
   s.step = d.step;
+  moveWalls(s);
   s.stats = d.stats;
   s.x = d.x;
   s.v = d.v;

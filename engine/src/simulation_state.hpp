@@ -85,7 +85,7 @@ struct Simulation::State {
   std::vector<WallGeometry> walls;
   ContainerMotion container;                 ///< moves every wall
   std::vector<Vec3> wall_shift_at_build;     ///< displacement of each wall when the lists were built
-  std::vector<Vec3> wall_shift_now, wall_velocity_now;  ///< each wall's displacement and velocity this step
+  std::vector<Vec3> wall_shift_now, wall_velocity_now;  ///< each wall's displacement and velocity at `time` (moveWalls)
   Periodicity periodicity;
 
   // Sphere-sphere candidate pairs (within the skin) with their tangential history and outputs.
@@ -105,6 +105,7 @@ struct Simulation::State {
 
   int bodyCount() const { return static_cast<int>(x.size()); }
   int sphereCount() const { return static_cast<int>(s_body.size()); }
+  /// The drive: wall k's displacement and velocity at any time t (the step reads them from moveWalls).
   Vec3 wallDisplacement(int k, double t) const { return walls[k].motion.displacement(t) + container.displacement(t); }
   Vec3 wallVelocity(int k, double t) const { return walls[k].motion.velocity(t) + container.velocity(t); }
 };
@@ -115,6 +116,7 @@ inline constexpr int kParallelBodies = 128;
 inline constexpr long kParallelItems = 4096;
 
 // Stages of the time step (docs/step.md), each in its own file.
+void moveWalls(Simulation::State& s);               // each wall's displacement and velocity at s.time
 void kickDriftAndPlace(Simulation::State& s, double dt);  // v, L += dt/2 kick; x, q drift; spheres placed
 void updateSpheres(Simulation::State& s);           // sphere world positions, body angular velocities, max_moved
 double placeSpheres(Simulation::State& s, int b);   // the same for body b; its largest squared displacement
