@@ -34,17 +34,17 @@ inline void rotateAboutAxis(int k, double tau, const Vec3& inv_inertia, Vec3& L,
 
 namespace {
 
-inline void kick(Simulation::State& s, int b, double h) {
-  s.v[b] += (h * s.inv_mass[b]) * s.F[b];
-  s.L_body[b] += h * (s.q[b].conjugate() * s.T[b]);
+inline void kick(Bodies& bodies, int b, double h) {
+  bodies.v[b] += (h * bodies.inv_mass[b]) * bodies.F[b];
+  bodies.L_body[b] += h * (bodies.q[b].conjugate() * bodies.T[b]);
 }
 
-inline void driftBody(Simulation::State& s, int b, double dt) {
-  s.x[b] += dt * s.v[b];
-  Vec3& L = s.L_body[b];
-  Quat& q = s.q[b];
-  const Vec3& inv_I = s.inv_inertia[b];
-  if (s.isotropic[b]) {
+inline void driftBody(Bodies& bodies, int b, double dt) {
+  bodies.x[b] += dt * bodies.v[b];
+  Vec3& L = bodies.L_body[b];
+  Quat& q = bodies.q[b];
+  const Vec3& inv_I = bodies.inv_inertia[b];
+  if (bodies.isotropic[b]) {
     // Equal moments (cubes, spheres): the free rotor turns rigidly about the constant omega.
     const Vec3 omega = L * inv_I.x();
     const double angle = omega.norm() * dt;
@@ -59,41 +59,42 @@ inline void driftBody(Simulation::State& s, int b, double dt) {
   q.normalize();
 }
 
-inline bool finiteBody(const Simulation::State& s, int b) {
-  return s.x[b].allFinite() && s.v[b].allFinite() && s.L_body[b].allFinite() && s.q[b].coeffs().allFinite();
+inline bool finiteBody(const Bodies& bodies, int b) {
+  return bodies.x[b].allFinite() && bodies.v[b].allFinite() && bodies.L_body[b].allFinite() &&
+         bodies.q[b].coeffs().allFinite();
 }
 
 }  // namespace
 
-void kickDriftAndPlace(Simulation::State& s, double dt) {
-  const int n = s.bodyCount();
+void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, int threads) {
+  const int n = bodies.count();
   double moved2 = 0;
-#pragma omp parallel for num_threads(s.threads) schedule(static) reduction(max : moved2) if (n >= kParallelBodies)
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : moved2) if (n >= kParallelBodies)
   for (int b = 0; b < n; ++b) {
-    kick(s, b, 0.5 * dt);
-    driftBody(s, b, dt);
-    moved2 = std::max(moved2, placeSpheres(s, b));
+    kick(bodies, b, 0.5 * dt);
+    driftBody(bodies, b, dt);
+    moved2 = std::max(moved2, placeSpheres(bodies, spheres, b));
   }
-  s.max_moved = std::sqrt(moved2);
+  spheres.max_moved = std::sqrt(moved2);
 }
 
-void kickAndCheck(Simulation::State& s, double dt) {
-  const int n = s.bodyCount();
+void kickAndCheck(Bodies& bodies, double dt, int threads, long step) {
+  const int n = bodies.count();
   int bad = n;
-#pragma omp parallel for num_threads(s.threads) schedule(static) reduction(min : bad) if (n >= kParallelBodies)
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(min : bad) if (n >= kParallelBodies)
   for (int b = 0; b < n; ++b) {
-    kick(s, b, 0.5 * dt);
-    if (!finiteBody(s, b)) bad = std::min(bad, b);
+    kick(bodies, b, 0.5 * dt);
+    if (!finiteBody(bodies, b)) bad = std::min(bad, b);
   }
-  if (bad < n) reportNonFinite(s, bad);
+  if (bad < n) reportNonFinite(bodies, bad, step);
 }
 
-void reportNonFinite(const Simulation::State& s, int bad) {
+void reportNonFinite(const Bodies& bodies, int bad, long step) {
   std::ostringstream what;
-  const char* field = !s.x[bad].allFinite() ? "position" : !s.v[bad].allFinite() ? "velocity" : "rotation";
-  what << "step " << s.step << ": body " << bad << " has a non-finite " << field
+  const char* field = !bodies.x[bad].allFinite() ? "position" : !bodies.v[bad].allFinite() ? "velocity" : "rotation";
+  what << "step " << step << ": body " << bad << " has a non-finite " << field
        << " (the time step is probably too large for the contact stiffness)";
-  throw SimulationError(s.step, bad, what.str());
+  throw SimulationError(step, bad, what.str());
 }
 
 }  // namespace cubepack

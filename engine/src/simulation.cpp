@@ -12,13 +12,14 @@ namespace cubepack {
 Simulation::Simulation(const SimulationSettings& settings) : s_(std::make_unique<State>()) {
   if (!(settings.time_step > 0)) throw std::invalid_argument("time_step must be > 0");
   if (!(settings.skin > 0)) throw std::invalid_argument("skin must be > 0");
-  s_->settings = settings;
-  s_->particle_pair = pairParameters(settings.material, settings.material);
-  s_->wall_pair = pairParameters(settings.material, settings.wall_material);
-  s_->particle_pair.coulomb_on_total_normal = s_->wall_pair.coulomb_on_total_normal =
+  Model& m = s_->model;
+  m.settings = settings;
+  m.particle_pair = pairParameters(settings.material, settings.material);
+  m.wall_pair = pairParameters(settings.material, settings.wall_material);
+  m.particle_pair.coulomb_on_total_normal = m.wall_pair.coulomb_on_total_normal =
       settings.coulomb_limit == CoulombLimit::Total;
-  s_->threads = settings.threads > 0 ? settings.threads : omp_get_num_procs();
-  s_->periodicity = settings.periodicity;
+  m.threads = settings.threads > 0 ? settings.threads : omp_get_num_procs();
+  m.periodicity = settings.periodicity;
   for (int k = 0; k < 3; ++k)
     if (settings.periodicity.periodic[k] && !(settings.periodicity.length[k] > 0))
       throw std::invalid_argument("periodic length must be > 0");
@@ -30,47 +31,50 @@ Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 int Simulation::addShape(const ShapeTemplate& shape) {
   if (!(shape.mass > 0) || !(shape.inertia.minCoeff() > 0)) throw std::invalid_argument("shape without mass or inertia");
-  s_->shapes.push_back(shape);
-  return static_cast<int>(s_->shapes.size()) - 1;
+  s_->model.shapes.push_back(shape);
+  return static_cast<int>(s_->model.shapes.size()) - 1;
 }
 
 int Simulation::addBody(const BodyInit& body) {
   State& s = *s_;
-  if (body.shape < 0 || body.shape >= static_cast<int>(s.shapes.size())) throw std::invalid_argument("unknown shape id");
-  const ShapeTemplate& t = s.shapes[body.shape];
-  const int b = s.bodyCount();
-  s.shape.push_back(body.shape);
-  s.inv_mass.push_back(1.0 / t.mass);
-  s.inv_inertia.push_back(t.inertia.cwiseInverse());
-  s.isotropic.push_back(t.inertia.maxCoeff() - t.inertia.minCoeff() <= 1e-12 * t.inertia.maxCoeff());
-  s.x.push_back(body.position);
-  s.v.push_back(body.velocity);
-  s.q.push_back(Quat::Identity());
-  s.L_body.push_back(Vec3::Zero());
-  s.w.push_back(Vec3::Zero());
-  s.F.push_back(Vec3::Zero());
-  s.T.push_back(Vec3::Zero());
-  s.F_contact.push_back(Vec3::Zero());
+  const Model& m = s.model;
+  if (body.shape < 0 || body.shape >= static_cast<int>(m.shapes.size())) throw std::invalid_argument("unknown shape id");
+  const ShapeTemplate& t = m.shapes[body.shape];
+  Bodies& bodies = s.bodies;
+  Spheres& spheres = s.spheres;
+  const int b = bodies.count();
+  bodies.shape.push_back(body.shape);
+  bodies.inv_mass.push_back(1.0 / t.mass);
+  bodies.inv_inertia.push_back(t.inertia.cwiseInverse());
+  bodies.isotropic.push_back(t.inertia.maxCoeff() - t.inertia.minCoeff() <= 1e-12 * t.inertia.maxCoeff());
+  bodies.x.push_back(body.position);
+  bodies.v.push_back(body.velocity);
+  bodies.q.push_back(Quat::Identity());
+  bodies.L_body.push_back(Vec3::Zero());
+  bodies.w.push_back(Vec3::Zero());
+  bodies.F.push_back(Vec3::Zero());
+  bodies.T.push_back(Vec3::Zero());
+  bodies.F_contact.push_back(Vec3::Zero());
   for (std::size_t k = 0; k < t.centres.size(); ++k) {
     if (!t.surface[k]) continue;
-    s.s_body.push_back(b);
-    s.s_element.push_back(static_cast<int>(k));
-    s.s_local.push_back(t.centres[k]);
-    s.s_radius.push_back(t.radii[k]);
-    s.s_pos.push_back(body.position);
-    s.s_pos_at_build.push_back(body.position);
+    spheres.body.push_back(b);
+    spheres.element.push_back(static_cast<int>(k));
+    spheres.local.push_back(t.centres[k]);
+    spheres.radius.push_back(t.radii[k]);
+    spheres.pos.push_back(body.position);
+    spheres.pos_at_build.push_back(body.position);
   }
-  s.sphere_begin.push_back(s.sphereCount());
+  bodies.sphere_begin.push_back(spheres.count());
   for (std::size_t k = 0; k < t.radii.size(); ++k)
     if (t.surface[k]) {
-      s.min_sphere_radius = std::min(s.min_sphere_radius, t.radii[k]);
-      s.max_sphere_radius = std::max(s.max_sphere_radius, t.radii[k]);
+      spheres.min_radius = std::min(spheres.min_radius, t.radii[k]);
+      spheres.max_radius = std::max(spheres.max_radius, t.radii[k]);
     }
-  const double r_min = s.min_sphere_radius, r_max = s.max_sphere_radius;
-  s.base_skin = s.skin_length = s.settings.skin * r_min;
-  s.max_skin = std::max(s.base_skin, 2 * r_min);
+  const double r_min = spheres.min_radius, r_max = spheres.max_radius;
+  s.skin.base = s.skin.length = m.settings.skin * r_min;
+  s.skin.widest = std::max(s.skin.base, 2 * r_min);
   for (int k = 0; k < 3; ++k)
-    if (s.periodicity.periodic[k] && s.periodicity.length[k] < 2 * (2 * r_max + s.max_skin))
+    if (m.periodicity.periodic[k] && m.periodicity.length[k] < 2 * (2 * r_max + s.skin.widest))
       throw std::invalid_argument("periodic length shorter than twice the contact range");
   setBodyState(b, body.position, body.orientation, body.velocity, body.angular_velocity);
   return b;
@@ -92,11 +96,11 @@ int Simulation::addWall(const PlaneWall& wall) {
   w.point = wall.point;
   w.direction = wall.normal.normalized();
   w.motion = checkedMotion(wall.motion);
-  s_->walls.push_back(w);
-  moveWalls(*s_);
+  s_->walls.geometry.push_back(w);
+  moveWalls(s_->walls, s_->time);
   s_->list_current = false;
   s_->forces_current = false;
-  return static_cast<int>(s_->walls.size()) - 1;
+  return s_->walls.count() - 1;
 }
 
 int Simulation::addWall(const CylinderWall& wall) {
@@ -108,101 +112,108 @@ int Simulation::addWall(const CylinderWall& wall) {
   w.direction = wall.axis.normalized();
   w.radius = wall.radius;
   w.motion = checkedMotion(wall.motion);
-  s_->walls.push_back(w);
-  moveWalls(*s_);
+  s_->walls.geometry.push_back(w);
+  moveWalls(s_->walls, s_->time);
   s_->list_current = false;
   s_->forces_current = false;
-  return static_cast<int>(s_->walls.size()) - 1;
+  return s_->walls.count() - 1;
 }
 
 void Simulation::setContainerMotion(const ContainerMotion& motion) {
   ContainerMotion m = motion;
   for (SinusoidalMotion& term : m.terms) term = checkedMotion(term);
-  s_->container = m;
-  moveWalls(*s_);
+  s_->walls.container = m;
+  moveWalls(s_->walls, s_->time);
   s_->forces_current = false;
 }
 
-const ContainerMotion& Simulation::containerMotion() const { return s_->container; }
+const ContainerMotion& Simulation::containerMotion() const { return s_->walls.container; }
 
 void Simulation::setBodyState(int b, const Vec3& position, const Quat& orientation, const Vec3& velocity,
                               const Vec3& angular_velocity) {
   State& s = *s_;
-  const ShapeTemplate& t = s.shapes[s.shape[b]];
-  s.x[b] = position;
-  s.v[b] = velocity;
-  s.q[b] = (orientation.normalized() * t.shape_to_principal.conjugate()).normalized();
+  Bodies& bodies = s.bodies;
+  const ShapeTemplate& t = s.model.shapes[bodies.shape[b]];
+  bodies.x[b] = position;
+  bodies.v[b] = velocity;
+  bodies.q[b] = (orientation.normalized() * t.shape_to_principal.conjugate()).normalized();
   // L in the principal frame = I * (R^T omega).
-  s.L_body[b] = t.inertia.cwiseProduct(s.q[b].conjugate() * angular_velocity);
-  s.w[b] = angular_velocity;
+  bodies.L_body[b] = t.inertia.cwiseProduct(bodies.q[b].conjugate() * angular_velocity);
+  bodies.w[b] = angular_velocity;
   s.forces_current = false;
   s.list_current = false;
 }
 
 double Simulation::time() const { return s_->time; }
 long Simulation::stepCount() const { return s_->step; }
-const SimulationSettings& Simulation::settings() const { return s_->settings; }
+const SimulationSettings& Simulation::settings() const { return s_->model.settings; }
 const StepStats& Simulation::stats() const { return s_->stats; }
-int Simulation::bodyCount() const { return s_->bodyCount(); }
-int Simulation::wallCount() const { return static_cast<int>(s_->walls.size()); }
-int Simulation::shapeCount() const { return static_cast<int>(s_->shapes.size()); }
-const ShapeTemplate& Simulation::shape(int id) const { return s_->shapes.at(id); }
-int Simulation::bodyShape(int b) const { return s_->shape.at(b); }
-double Simulation::bodyMass(int b) const { return 1.0 / s_->inv_mass.at(b); }
-Vec3 Simulation::position(int b) const { return s_->x.at(b); }
-Quat Simulation::orientation(int b) const { return s_->q.at(b) * s_->shapes[s_->shape[b]].shape_to_principal; }
-Vec3 Simulation::velocity(int b) const { return s_->v.at(b); }
-Vec3 Simulation::angularVelocity(int b) const {
-  return s_->q.at(b) * s_->L_body[b].cwiseProduct(s_->inv_inertia[b]);
+int Simulation::bodyCount() const { return s_->bodies.count(); }
+int Simulation::wallCount() const { return s_->walls.count(); }
+int Simulation::shapeCount() const { return static_cast<int>(s_->model.shapes.size()); }
+const ShapeTemplate& Simulation::shape(int id) const { return s_->model.shapes.at(id); }
+int Simulation::bodyShape(int b) const { return s_->bodies.shape.at(b); }
+double Simulation::bodyMass(int b) const { return 1.0 / s_->bodies.inv_mass.at(b); }
+Vec3 Simulation::position(int b) const { return s_->bodies.x.at(b); }
+Quat Simulation::orientation(int b) const {
+  return s_->bodies.q.at(b) * s_->model.shapes[s_->bodies.shape[b]].shape_to_principal;
 }
-Vec3 Simulation::angularMomentum(int b) const { return s_->q.at(b) * s_->L_body[b]; }
-Vec3 Simulation::contactForce(int b) const { return s_->F_contact.at(b); }
-Vec3 Simulation::contactTorque(int b) const { return s_->T.at(b); }
+Vec3 Simulation::velocity(int b) const { return s_->bodies.v.at(b); }
+Vec3 Simulation::angularVelocity(int b) const {
+  return s_->bodies.q.at(b) * s_->bodies.L_body[b].cwiseProduct(s_->bodies.inv_inertia[b]);
+}
+Vec3 Simulation::angularMomentum(int b) const { return s_->bodies.q.at(b) * s_->bodies.L_body[b]; }
+Vec3 Simulation::contactForce(int b) const { return s_->bodies.F_contact.at(b); }
+Vec3 Simulation::contactTorque(int b) const { return s_->bodies.T.at(b); }
 
-Vec3 Simulation::wallDisplacement(int k, double t) const { return s_->wallDisplacement(k, t); }
+Vec3 Simulation::wallDisplacement(int k, double t) const { return s_->walls.displacementAt(k, t); }
 
 double Simulation::kineticEnergy() const {
-  const State& s = *s_;
+  const Bodies& bodies = s_->bodies;
   double e = 0;
-  for (int b = 0; b < s.bodyCount(); ++b)
-    e += 0.5 * s.v[b].squaredNorm() / s.inv_mass[b] + 0.5 * s.L_body[b].cwiseAbs2().dot(s.inv_inertia[b]);
+  for (int b = 0; b < bodies.count(); ++b)
+    e += 0.5 * bodies.v[b].squaredNorm() / bodies.inv_mass[b] +
+         0.5 * bodies.L_body[b].cwiseAbs2().dot(bodies.inv_inertia[b]);
   return e;
 }
 
 double Simulation::potentialEnergy() const {
-  const State& s = *s_;
+  const Bodies& bodies = s_->bodies;
   double e = 0;
-  for (int b = 0; b < s.bodyCount(); ++b) e -= s.settings.gravity.dot(s.x[b]) / s.inv_mass[b];
+  for (int b = 0; b < bodies.count(); ++b) e -= s_->model.settings.gravity.dot(bodies.x[b]) / bodies.inv_mass[b];
   return e;
 }
 
 std::vector<ContactRecord> Simulation::contacts() const {
   const State& s = *s_;
+  const Spheres& spheres = s.spheres;
+  const PairContacts& pairs = s.pairs;
+  const WallContacts& walls = s.wall_contacts;
   std::vector<ContactRecord> out;
-  for (std::size_t p = 0; p < s.pair_out.size(); ++p) {
-    if (!(s.pair_out[p].overlap > 0)) continue;
-    const int i = s.pair_i[p], j = s.pairs.partner[p];
+  for (std::size_t p = 0; p < pairs.out.size(); ++p) {
+    if (!(pairs.out[p].overlap > 0)) continue;
+    const int i = pairs.first[p], j = pairs.list.partner[p];
     ContactRecord c;
-    c.body_i = s.s_body[i];
-    c.body_j = s.s_body[j];
-    c.sphere_i = s.s_element[i];
-    c.sphere_j = s.s_element[j];
-    c.normal = s.periodicity.minimumImage(s.s_pos[j] - s.s_pos[i]).normalized();
-    c.overlap = s.pair_out[p].overlap;
-    c.point = s.s_pos[i] + (s.s_radius[i] - 0.5 * c.overlap) * c.normal;
-    c.force = s.pair_out[p].force_i;
+    c.body_i = spheres.body[i];
+    c.body_j = spheres.body[j];
+    c.sphere_i = spheres.element[i];
+    c.sphere_j = spheres.element[j];
+    c.normal = s.model.periodicity.minimumImage(spheres.pos[j] - spheres.pos[i]).normalized();
+    c.overlap = pairs.out[p].overlap;
+    c.point = spheres.pos[i] + (spheres.radius[i] - 0.5 * c.overlap) * c.normal;
+    c.force = pairs.out[p].force_i;
     out.push_back(c);
   }
-  for (std::size_t k = 0; k < s.wc_out.size(); ++k) {
-    if (!(s.wc_out[k].overlap > 0)) continue;
-    const int i = s.wc_sphere[k];
+  for (std::size_t k = 0; k < walls.out.size(); ++k) {
+    if (!(walls.out[k].overlap > 0)) continue;
+    const int i = walls.sphere[k], wall = walls.wall[k];
     ContactRecord c;
-    c.body_i = s.s_body[i];
-    c.body_j = -1 - s.wc_wall[k];
-    c.sphere_i = s.s_element[i];
-    c.overlap = s.walls[s.wc_wall[k]].overlap(s.wall_shift_now[s.wc_wall[k]], s.s_pos[i], s.s_radius[i], c.normal);
-    c.point = s.s_pos[i] + (s.s_radius[i] - 0.5 * c.overlap) * c.normal;
-    c.force = s.wc_out[k].force_i;
+    c.body_i = spheres.body[i];
+    c.body_j = -1 - wall;
+    c.sphere_i = spheres.element[i];
+    c.overlap = s.walls.geometry[wall].overlap(s.walls.shift[wall], spheres.pos[i], spheres.radius[i], c.normal);
+    c.point = spheres.pos[i] + (spheres.radius[i] - 0.5 * c.overlap) * c.normal;
+    c.force = walls.out[k].force_i;
     out.push_back(c);
   }
   return out;
@@ -210,23 +221,25 @@ std::vector<ContactRecord> Simulation::contacts() const {
 
 Simulation::Overlap Simulation::largestOverlap() {
   State& s = *s_;
-  updateSpheres(s);
+  updateSpheres(s.bodies, s.spheres, s.model.threads);
+  const Spheres& spheres = s.spheres;
+  const Periodicity& periodicity = s.model.periodicity;
   Overlap worst;
   PairList touching;
-  buildPairList(s.s_pos, s.s_radius, s.s_body, 0.0, s.threads, touching, s.periodicity);
+  buildPairList(spheres.pos, spheres.radius, spheres.body, 0.0, s.model.threads, touching, periodicity);
   for (int i = 0; i + 1 < static_cast<int>(touching.row_start.size()); ++i)
     for (int p = touching.row_start[i]; p < touching.row_start[i + 1]; ++p) {
       const int j = touching.partner[p];
-      const double overlap = s.s_radius[i] + s.s_radius[j] - s.periodicity.minimumImage(s.s_pos[j] - s.s_pos[i]).norm();
-      const double fraction = overlap / std::min(s.s_radius[i], s.s_radius[j]);
-      if (fraction > worst.fraction) worst = {fraction, s.s_body[i], s.s_body[j]};
+      const double overlap = spheres.radius[i] + spheres.radius[j] - periodicity.minimumImage(spheres.pos[j] - spheres.pos[i]).norm();
+      const double fraction = overlap / std::min(spheres.radius[i], spheres.radius[j]);
+      if (fraction > worst.fraction) worst = {fraction, spheres.body[i], spheres.body[j]};
     }
   for (int k = 0; k < wallCount(); ++k) {
-    const Vec3& shift = s.wall_shift_now[k];
-    for (int i = 0; i < s.sphereCount(); ++i) {
+    const Vec3& shift = s.walls.shift[k];
+    for (int i = 0; i < spheres.count(); ++i) {
       Vec3 normal;
-      const double fraction = s.walls[k].overlap(shift, s.s_pos[i], s.s_radius[i], normal) / s.s_radius[i];
-      if (fraction > worst.fraction) worst = {fraction, s.s_body[i], -1 - k};
+      const double fraction = s.walls.geometry[k].overlap(shift, spheres.pos[i], spheres.radius[i], normal) / spheres.radius[i];
+      if (fraction > worst.fraction) worst = {fraction, spheres.body[i], -1 - k};
     }
   }
   return worst;
@@ -238,84 +251,88 @@ namespace cubepack {
 
 Simulation::DynamicState Simulation::dynamicState() const {
   const State& s = *s_;
+  const Bodies& bodies = s.bodies;
   DynamicState d;
   d.time = s.time;
   d.step = s.step;
   d.stats = s.stats;
-  d.x = s.x;
-  d.v = s.v;
-  d.L_body = s.L_body;
-  d.F = s.F;
-  d.T = s.T;
-  d.F_contact = s.F_contact;
-  d.q = s.q;
+  d.x = bodies.x;
+  d.v = bodies.v;
+  d.L_body = bodies.L_body;
+  d.F = bodies.F;
+  d.T = bodies.T;
+  d.F_contact = bodies.F_contact;
+  d.q = bodies.q;
   d.forces_current = s.forces_current;
-  d.pair_sphere_i = s.pair_i;
-  d.pair_sphere_j = s.pairs.partner;
-  d.pair_history = s.pair_history;
-  d.wall_sphere = s.wc_sphere;
-  d.wall_index = s.wc_wall;
-  d.wall_history = s.wc_history;
-  d.sphere_position_at_build = s.s_pos_at_build;
-  d.wall_shift_at_build = s.wall_shift_at_build;
-  d.skin_length = s.skin_length;
+  d.pair_sphere_i = s.pairs.first;
+  d.pair_sphere_j = s.pairs.list.partner;
+  d.pair_history = s.pairs.history;
+  d.wall_sphere = s.wall_contacts.sphere;
+  d.wall_index = s.wall_contacts.wall;
+  d.wall_history = s.wall_contacts.history;
+  d.sphere_position_at_build = s.spheres.pos_at_build;
+  d.wall_shift_at_build = s.walls.shift_at_build;
+  d.skin_length = s.skin.length;
   d.lists_current = s.list_current;
   return d;
 }
 
 void Simulation::restoreDynamicState(const DynamicState& d) {
   State& s = *s_;
-  const std::size_t n = s.x.size();
+  Bodies& bodies = s.bodies;
+  const std::size_t n = bodies.x.size();
   if (d.x.size() != n || d.v.size() != n || d.q.size() != n || d.L_body.size() != n || d.F.size() != n ||
       d.T.size() != n || d.F_contact.size() != n)
     throw std::invalid_argument("checkpoint does not match the job's bodies");
   s.time = d.time;
   s.step = d.step;
-  moveWalls(s);
+  moveWalls(s.walls, s.time);
   s.stats = d.stats;
-  s.x = d.x;
-  s.v = d.v;
-  s.L_body = d.L_body;
-  s.F = d.F;
-  s.T = d.T;
-  s.F_contact = d.F_contact;
-  s.q = d.q;
+  bodies.x = d.x;
+  bodies.v = d.v;
+  bodies.L_body = d.L_body;
+  bodies.F = d.F;
+  bodies.T = d.T;
+  bodies.F_contact = d.F_contact;
+  bodies.q = d.q;
   // The saved lists become the current ones, with where they were built, so they are rebuilt when they
   // would have been.
-  const int spheres = s.sphereCount();
+  const int spheres = s.spheres.count();
+  const int walls = s.walls.count();
   const bool lists_fit = d.sphere_position_at_build.size() == std::size_t(spheres) &&
-                         d.wall_shift_at_build.size() == s.walls.size();
-  s.pairs.row_start.assign(spheres + 1, 0);
-  s.pairs.partner = d.pair_sphere_j;
+                         d.wall_shift_at_build.size() == std::size_t(walls);
+  PairContacts& pairs = s.pairs;
+  pairs.list.row_start.assign(spheres + 1, 0);
+  pairs.list.partner = d.pair_sphere_j;
   for (std::size_t p = 0; p < d.pair_sphere_i.size(); ++p) {
     const int i = d.pair_sphere_i[p];
     if (i < 0 || i >= spheres || d.pair_sphere_j[p] < 0 || d.pair_sphere_j[p] >= spheres ||
         (p > 0 && i < d.pair_sphere_i[p - 1]))
       throw std::invalid_argument("checkpoint contact list does not fit the job's spheres");
-    ++s.pairs.row_start[i + 1];
+    ++pairs.list.row_start[i + 1];
   }
   for (std::size_t c = 0; c < d.wall_sphere.size(); ++c)
-    if (d.wall_sphere[c] < 0 || d.wall_sphere[c] >= spheres || d.wall_index[c] < 0 ||
-        d.wall_index[c] >= static_cast<int>(s.walls.size()))
+    if (d.wall_sphere[c] < 0 || d.wall_sphere[c] >= spheres || d.wall_index[c] < 0 || d.wall_index[c] >= walls)
       throw std::invalid_argument("checkpoint wall contact does not fit the job's walls");
-  for (int i = 0; i < spheres; ++i) s.pairs.row_start[i + 1] += s.pairs.row_start[i];
-  s.pair_i = d.pair_sphere_i;
-  s.pair_history = d.pair_history;
-  s.pair_out.assign(s.pair_i.size(), ContactOutput{});
-  s.wc_sphere = d.wall_sphere;
-  s.wc_wall = d.wall_index;
-  s.wc_history = d.wall_history;
-  s.wc_out.assign(s.wc_sphere.size(), ContactOutput{});
+  for (int i = 0; i < spheres; ++i) pairs.list.row_start[i + 1] += pairs.list.row_start[i];
+  pairs.first = d.pair_sphere_i;
+  pairs.history = d.pair_history;
+  pairs.out.assign(pairs.first.size(), ContactOutput{});
+  WallContacts& wc = s.wall_contacts;
+  wc.sphere = d.wall_sphere;
+  wc.wall = d.wall_index;
+  wc.history = d.wall_history;
+  wc.out.assign(wc.sphere.size(), ContactOutput{});
   if (lists_fit && d.lists_current) {
-    s.s_pos_at_build = d.sphere_position_at_build;
-    s.wall_shift_at_build = d.wall_shift_at_build;
-    s.skin_length = d.skin_length;
-    buildIncidence(s);
+    s.spheres.pos_at_build = d.sphere_position_at_build;
+    s.walls.shift_at_build = d.wall_shift_at_build;
+    s.skin.length = d.skin_length;
+    buildIncidence(bodies, s.spheres, pairs, wc);
     s.list_current = true;
   } else {
     s.list_current = false;
   }
-  updateSpheres(s);
+  updateSpheres(bodies, s.spheres, s.model.threads);
   s.forces_current = d.forces_current;
 }
 

@@ -41,26 +41,18 @@ struct WallGeometry {
   }
 };
 
-struct Simulation::State {
+/// What every stage may read and no stage changes: the settings, the contact laws, the shapes.
+struct Model {
   SimulationSettings settings;
   PairParameters particle_pair;  ///< particle-particle law parameters
   PairParameters wall_pair;      ///< particle-wall law parameters
   int threads = 1;
-  double time = 0;
-  long step = 0;
-  StepStats stats;
-  bool forces_current = false;   ///< F and T belong to the current positions
-  bool list_current = false;     ///< the contact lists cover the current positions
-
-  double min_sphere_radius = 1e300;  ///< smallest surface element radius (m)
-  double max_sphere_radius = 0;      ///< largest (m)
-  double skin_length = 0;        ///< Verlet skin of the current lists (m)
-  double base_skin = 0;          ///< the skin of slow beds: settings.skin x smallest element radius (m)
-  double max_skin = 0;           ///< the widest skin, for fast flows: twice the smallest element radius (m)
-
+  Periodicity periodicity;
   std::vector<ShapeTemplate> shapes;
+};
 
-  // Bodies.
+/// The rigid bodies, index b.
+struct Bodies {
   std::vector<int> shape;
   std::vector<double> inv_mass;
   std::vector<Vec3> inv_inertia;   ///< 1 / principal moments (1/(kg m^2))
@@ -72,42 +64,81 @@ struct Simulation::State {
   std::vector<Vec3> F, T;          ///< total force (with gravity) and torque, world frame
   std::vector<Vec3> F_contact;     ///< contact part of F
   std::vector<int> sphere_begin{0};  ///< surface spheres of body b: sphere_begin[b] .. sphere_begin[b+1]-1
-
-  // Surface element spheres (interior ones never touch anything and are not kept here).
-  std::vector<int> s_body, s_element;
-  std::vector<Vec3> s_local;        ///< centre in the body's principal frame (m)
-  std::vector<double> s_radius;
-  std::vector<Vec3> s_pos;          ///< centre, world frame (m)
-  std::vector<Vec3> s_pos_at_build; ///< centre when the lists were built
-  double max_moved = 0;             ///< largest sphere displacement since the lists were built (m)
-
-  // Walls.
-  std::vector<WallGeometry> walls;
-  ContainerMotion container;                 ///< moves every wall
-  std::vector<Vec3> wall_shift_at_build;     ///< displacement of each wall when the lists were built
-  std::vector<Vec3> wall_shift_now, wall_velocity_now;  ///< each wall's displacement and velocity at `time` (moveWalls)
-  Periodicity periodicity;
-
-  // Sphere-sphere candidate pairs (within the skin) with their tangential history and outputs.
-  PairList pairs;
-  std::vector<int> pair_i;          ///< first sphere of each pair (row of the compressed list)
-  std::vector<Vec3> pair_history;
-  std::vector<ContactOutput> pair_out;
-
-  // Sphere-wall candidates, sorted by sphere then wall.
-  std::vector<int> wc_sphere, wc_wall;
-  std::vector<Vec3> wc_history;
-  std::vector<ContactOutput> wc_out;
-
-  // For each body, the contacts it takes part in, in a fixed order, so forces are summed the same way on
-  // any thread count: entry e >= 0 is pair e/2 on side e%2 (0: i, 1: j); e < 0 is wall contact -1-e.
+  // The contacts body b takes part in, incident[incident_start[b]] .. incident[incident_start[b+1]-1], in a
+  // fixed order, so forces are summed the same way on any thread count: entry e >= 0 is pair e/2 on side e%2
+  // (0: i, 1: j); e < 0 is wall contact -1-e.
   std::vector<int> incident_start, incident;
 
-  int bodyCount() const { return static_cast<int>(x.size()); }
-  int sphereCount() const { return static_cast<int>(s_body.size()); }
+  int count() const { return static_cast<int>(x.size()); }
+};
+
+/// The surface element spheres, index i (interior ones never touch anything and are not kept).
+struct Spheres {
+  std::vector<int> body, element;   ///< owning body; element index in its template
+  std::vector<Vec3> local;          ///< centre in the body's principal frame (m)
+  std::vector<double> radius;
+  std::vector<Vec3> pos;            ///< centre, world frame (m)
+  std::vector<Vec3> pos_at_build;   ///< centre when the lists were built
+  double max_moved = 0;             ///< largest displacement since the lists were built (m)
+  double min_radius = 1e300;        ///< smallest radius (m)
+  double max_radius = 0;            ///< largest (m)
+
+  int count() const { return static_cast<int>(body.size()); }
+};
+
+/// Sphere-sphere candidate pairs (within the skin), index p, with their tangential history and outputs.
+struct PairContacts {
+  PairList list;                    ///< second sphere of each pair: list.partner[p]; rows by first sphere
+  std::vector<int> first;           ///< first sphere of each pair (the row of the compressed list)
+  std::vector<Vec3> history;        ///< tangential displacement (m)
+  std::vector<ContactOutput> out;
+
+  std::size_t size() const { return list.size(); }
+};
+
+/// Sphere-wall candidates, index c, sorted by sphere then wall.
+struct WallContacts {
+  std::vector<int> sphere, wall;
+  std::vector<Vec3> history;        ///< tangential displacement (m)
+  std::vector<ContactOutput> out;
+
+  std::size_t size() const { return sphere.size(); }
+};
+
+/// The walls, index k, and their drive.
+struct Walls {
+  std::vector<WallGeometry> geometry;
+  ContainerMotion container;        ///< moves every wall
+  std::vector<Vec3> shift, velocity;  ///< each wall's displacement and velocity at the state's time (moveWalls)
+  std::vector<Vec3> shift_at_build;   ///< each wall's displacement when the lists were built
+
+  int count() const { return static_cast<int>(geometry.size()); }
   /// The drive: wall k's displacement and velocity at any time t (the step reads them from moveWalls).
-  Vec3 wallDisplacement(int k, double t) const { return walls[k].motion.displacement(t) + container.displacement(t); }
-  Vec3 wallVelocity(int k, double t) const { return walls[k].motion.velocity(t) + container.velocity(t); }
+  Vec3 displacementAt(int k, double t) const { return geometry[k].motion.displacement(t) + container.displacement(t); }
+  Vec3 velocityAt(int k, double t) const { return geometry[k].motion.velocity(t) + container.velocity(t); }
+};
+
+/// The Verlet skin of the contact lists.
+struct ListSkin {
+  double length = 0;  ///< skin of the current lists (m)
+  double base = 0;    ///< the skin of slow beds: settings.skin x smallest element radius (m)
+  double widest = 0;  ///< the widest, for fast flows: twice the smallest element radius (m)
+};
+
+struct Simulation::State {
+  Model model;
+  double time = 0;
+  long step = 0;
+  StepStats stats;
+  bool forces_current = false;   ///< F and T belong to the current positions
+  bool list_current = false;     ///< the contact lists cover the current positions
+  ListSkin skin;
+
+  Bodies bodies;
+  Spheres spheres;
+  PairContacts pairs;
+  WallContacts wall_contacts;
+  Walls walls;
 };
 
 // Below these sizes a loop runs on one thread: forking and joining threads would cost more than the work, and
@@ -115,16 +146,21 @@ struct Simulation::State {
 inline constexpr int kParallelBodies = 128;
 inline constexpr long kParallelItems = 4096;
 
-// Stages of the time step (docs/step.md), each in its own file.
-void moveWalls(Simulation::State& s);               // each wall's displacement and velocity at s.time
-void kickDriftAndPlace(Simulation::State& s, double dt);  // v, L += dt/2 kick; x, q drift; spheres placed
-void updateSpheres(Simulation::State& s);           // sphere world positions, body angular velocities, max_moved
-double placeSpheres(Simulation::State& s, int b);   // the same for body b; its largest squared displacement
-bool listsNeedRebuild(const Simulation::State& s);  // has any gap closed by more than the skin?
-void rebuildContactLists(Simulation::State& s);     // wrap periodic bodies, new candidate lists, history carried over
-void buildIncidence(Simulation::State& s);          // each body's contacts in a fixed order
-void computeForces(Simulation::State& s);           // contact laws, then per-body sums with gravity
-void kickAndCheck(Simulation::State& s, double dt); // v, L += dt/2 kick; throws SimulationError if not finite
-void reportNonFinite(const Simulation::State& s, int body);  // throws SimulationError naming step and body
+// Stages of the time step (docs/step.md), each in its own file; each names the groups it reads (const) and
+// writes.
+void moveWalls(Walls& walls, double t);  // each wall's displacement and velocity at t
+void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, int threads);  // v, L kick; x, q drift; spheres
+void updateSpheres(Bodies& bodies, Spheres& spheres, int threads);  // sphere positions, body ω, max_moved
+double placeSpheres(Bodies& bodies, Spheres& spheres, int b);  // the same for body b; its largest squared displacement
+bool listsNeedRebuild(const Spheres& spheres, const Walls& walls, double skin);  // may a gap have closed by the skin?
+void rebuildContactLists(const Model& model, ListSkin& skin, Bodies& bodies, Spheres& spheres, PairContacts& pairs,
+                         WallContacts& wall_contacts, Walls& walls, StepStats& stats);  // wrap periodic bodies,
+                                                                // new candidate lists, history carried over
+void buildIncidence(Bodies& bodies, const Spheres& spheres, const PairContacts& pairs,
+                    const WallContacts& wall_contacts);  // each body's contacts in a fixed order
+void computeForces(const Model& model, Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
+                   WallContacts& wall_contacts, const Walls& walls, StepStats& stats);  // contact laws, per-body sums
+void kickAndCheck(Bodies& bodies, double dt, int threads, long step);  // v, L kick; SimulationError if not finite
+void reportNonFinite(const Bodies& bodies, int body, long step);  // throws SimulationError naming step and body
 
 }  // namespace cubepack

@@ -3,36 +3,52 @@
 
 namespace cubepack {
 
-// The drive of a vibration job: where each wall is and how fast it moves at the state's time. Every stage that
-// sees a wall reads these; the state keeps them current whenever its time or the motion changes.
-void moveWalls(Simulation::State& s) {
-  const std::size_t walls = s.walls.size();
-  s.wall_shift_now.resize(walls);
-  s.wall_velocity_now.resize(walls);
-  for (std::size_t k = 0; k < walls; ++k) {
-    s.wall_shift_now[k] = s.wallDisplacement(int(k), s.time);
-    s.wall_velocity_now[k] = s.wallVelocity(int(k), s.time);
+// The drive of a vibration job: where each wall is and how fast it moves at time t. Every stage that sees a
+// wall reads these; the state keeps them current whenever its time or the motion changes.
+void moveWalls(Walls& walls, double t) {
+  const int n = walls.count();
+  walls.shift.resize(n);
+  walls.velocity.resize(n);
+  for (int k = 0; k < n; ++k) {
+    walls.shift[k] = walls.displacementAt(k, t);
+    walls.velocity[k] = walls.velocityAt(k, t);
   }
 }
 
+namespace {
+
+void rebuildIfNeeded(Simulation::State& s) {
+  if (s.list_current && !listsNeedRebuild(s.spheres, s.walls, s.skin.length)) return;
+  rebuildContactLists(s.model, s.skin, s.bodies, s.spheres, s.pairs, s.wall_contacts, s.walls, s.stats);
+  s.list_current = true;
+}
+
+void forces(Simulation::State& s) {
+  computeForces(s.model, s.bodies, s.spheres, s.pairs, s.wall_contacts, s.walls, s.stats);
+  s.forces_current = true;
+}
+
+}  // namespace
+
 void Simulation::step() {
   State& s = *s_;
-  const double dt = s.settings.time_step;
+  const double dt = s.model.settings.time_step;
+  const int threads = s.model.threads;
   if (!s.forces_current) evaluateForces();  // first step, or the state was changed from outside
-  kickDriftAndPlace(s, dt);  // v(t + dt/2), L(t + dt/2) from F(t), T(t); x(t + dt), q(t + dt); spheres follow
+  kickDriftAndPlace(s.bodies, s.spheres, dt, threads);  // v(t + dt/2), L(t + dt/2) from F(t), T(t); x(t + dt), q(t + dt); spheres follow
   s.time += dt;
   ++s.step;
-  moveWalls(s);              // the walls at t + dt
-  if (listsNeedRebuild(s)) rebuildContactLists(s);
-  computeForces(s);          // F(t + dt), T(t + dt)
-  kickAndCheck(s, dt);       // v(t + dt), L(t + dt); stop on a non-finite state
+  moveWalls(s.walls, s.time);  // the walls at t + dt
+  rebuildIfNeeded(s);
+  forces(s);                   // F(t + dt), T(t + dt)
+  kickAndCheck(s.bodies, dt, threads, s.step);  // v(t + dt), L(t + dt); stop on a non-finite state
 }
 
 void Simulation::evaluateForces() {
   State& s = *s_;
-  updateSpheres(s);
-  if (listsNeedRebuild(s)) rebuildContactLists(s);
-  computeForces(s);
+  updateSpheres(s.bodies, s.spheres, s.model.threads);
+  rebuildIfNeeded(s);
+  forces(s);
 }
 
 void Simulation::run(long steps) {

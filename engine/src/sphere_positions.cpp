@@ -7,23 +7,23 @@
 
 namespace cubepack {
 
-double placeSpheres(Simulation::State& s, int b) {
-  const Mat3 R = s.q[b].toRotationMatrix();
-  s.w[b] = R * s.L_body[b].cwiseProduct(s.inv_inertia[b]);
+double placeSpheres(Bodies& bodies, Spheres& spheres, int b) {
+  const Mat3 R = bodies.q[b].toRotationMatrix();
+  bodies.w[b] = R * bodies.L_body[b].cwiseProduct(bodies.inv_inertia[b]);
   double moved2 = 0;
-  for (int k = s.sphere_begin[b]; k < s.sphere_begin[b + 1]; ++k) {
-    s.s_pos[k] = s.x[b] + R * s.s_local[k];
-    moved2 = std::max(moved2, (s.s_pos[k] - s.s_pos_at_build[k]).squaredNorm());
+  for (int k = bodies.sphere_begin[b]; k < bodies.sphere_begin[b + 1]; ++k) {
+    spheres.pos[k] = bodies.x[b] + R * spheres.local[k];
+    moved2 = std::max(moved2, (spheres.pos[k] - spheres.pos_at_build[k]).squaredNorm());
   }
   return moved2;
 }
 
-void updateSpheres(Simulation::State& s) {
-  const int n = s.bodyCount();
+void updateSpheres(Bodies& bodies, Spheres& spheres, int threads) {
+  const int n = bodies.count();
   double moved2 = 0;
-#pragma omp parallel for num_threads(s.threads) schedule(static) reduction(max : moved2) if (n >= kParallelBodies)
-  for (int b = 0; b < n; ++b) moved2 = std::max(moved2, placeSpheres(s, b));
-  s.max_moved = std::sqrt(moved2);
+#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : moved2) if (n >= kParallelBodies)
+  for (int b = 0; b < n; ++b) moved2 = std::max(moved2, placeSpheres(bodies, spheres, b));
+  spheres.max_moved = std::sqrt(moved2);
 }
 
 }  // namespace cubepack
