@@ -1,6 +1,8 @@
 // Contact forces: the contact law on every candidate pair (each pair writes only its own output), then each
 // body sums its contacts in a fixed order. No two threads ever add into the same body, so the result does not
 // depend on the thread count.
+#include <omp.h>
+
 #include <algorithm>
 
 #include "cubepack/contact_model.hpp"
@@ -10,23 +12,27 @@ namespace cubepack {
 
 namespace {
 
+// Called by every thread of the team: each takes its static share of the pairs.
 void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
-                        double& max_overlap) {
+                        double& largest) {
   const long count = static_cast<long>(pairs.size());
   const double dt = m.settings.time_step;
-  double largest = 0;
-#pragma omp parallel for num_threads(m.threads) schedule(static) reduction(max : largest) if (count >= kParallelItems)
+#pragma omp for schedule(static) reduction(max : largest) nowait
   for (long p = 0; p < count; ++p) {
     const int i = pairs.first[p], j = pairs.list.partner[p];
     const double ri = spheres.radius[i], rj = spheres.radius[j];
     const Vec3 d = m.periodicity.minimumImage(spheres.pos[j] - spheres.pos[i]);
     const double dist2 = d.squaredNorm();
-    ContactOutput& out = pairs.out[p];
     if (dist2 >= (ri + rj) * (ri + rj)) {
-      pairs.history[p].setZero();  // separated: the contact's history ends
-      out = ContactOutput{};
+      // Apart: nothing is written, unless the pair just separated, whose history ends.
+      if (pairs.touching[p]) {
+        pairs.history[p].setZero();
+        pairs.touching[p] = 0;
+      }
       continue;
     }
+    ContactOutput& out = pairs.out[p];
+    pairs.touching[p] = 1;
     const int bi = spheres.body[i], bj = spheres.body[j];
     const double dist = std::sqrt(dist2);
     ContactKinematics k;
@@ -46,27 +52,27 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
     out.overlap = k.overlap;
     largest = std::max(largest, k.overlap);
   }
-  max_overlap = std::max(max_overlap, largest);
 }
 
 void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
-                      const Walls& walls, double& max_overlap) {
+                      const Walls& walls, double& largest) {
   const long count = static_cast<long>(contacts.size());
-  if (count == 0) return;
   const double dt = m.settings.time_step;
-  double largest = 0;
-#pragma omp parallel for num_threads(m.threads) schedule(static) reduction(max : largest) if (count >= kParallelItems)
+#pragma omp for schedule(static) reduction(max : largest) nowait
   for (long c = 0; c < count; ++c) {
     const int i = contacts.sphere[c], wall = contacts.wall[c];
     const double r = spheres.radius[i];
     Vec3 normal;
     const double overlap = walls.geometry[wall].overlap(walls.shift[wall], spheres.pos[i], r, normal);
-    ContactOutput& out = contacts.out[c];
     if (overlap <= 0) {
-      contacts.history[c].setZero();
-      out = ContactOutput{};
+      if (contacts.touching[c]) {
+        contacts.history[c].setZero();
+        contacts.touching[c] = 0;
+      }
       continue;
     }
+    ContactOutput& out = contacts.out[c];
+    contacts.touching[c] = 1;
     const int b = spheres.body[i];
     ContactKinematics k;
     k.normal = normal;
@@ -83,44 +89,84 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
     out.overlap = overlap;
     largest = std::max(largest, overlap);
   }
-  max_overlap = std::max(max_overlap, largest);
+}
+
+// Body b's force and torque: its touching contacts summed in incidence order (pairs by index, then walls).
+// Contacts not touching contribute nothing and are skipped, which leaves the sums bitwise as they were.
+inline void sumBody(const Model& m, Bodies& bodies, const PairContacts& pairs, const WallContacts& wall_contacts,
+                    int b) {
+  Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+  for (int e = bodies.incident_start[b]; e < bodies.incident_start[b + 1]; ++e) {
+    const int entry = bodies.incident[e];
+    if (entry < 0) {
+      if (!wall_contacts.touching[-1 - entry]) continue;
+      const ContactOutput& out = wall_contacts.out[-1 - entry];
+      force += out.force_i;
+      torque += out.torque_i;
+    } else {
+      if (!pairs.touching[entry >> 1]) continue;
+      const ContactOutput& out = pairs.out[entry >> 1];
+      if (entry & 1) {
+        force -= out.force_i;
+        torque += out.torque_j;
+      } else {
+        force += out.force_i;
+        torque += out.torque_i;
+      }
+    }
+  }
+  bodies.F_contact[b] = force;
+  bodies.F[b] = force + m.settings.gravity / bodies.inv_mass[b];
+  bodies.T[b] = torque;
+}
+
+// The first body of thread t's share of the gather: bodies split so that each thread sums about as many
+// contact entries (plus a fixed cost per body for the kick), not as many bodies. Which thread sums a body
+// never changes its result.
+int gatherSplit(const Bodies& bodies, int t, int threads) {
+  constexpr long kBodyCost = 8;  // a body's kick and check, in contact entries
+  const int n = bodies.count();
+  const std::vector<int>& start = bodies.incident_start;
+  const long total = start[n] + kBodyCost * n;
+  const long target = total * t / threads;
+  int lo = 0, hi = n;  // the first b with start[b] + kBodyCost b >= target
+  while (lo < hi) {
+    const int mid = (lo + hi) / 2;
+    if (start[mid] + kBodyCost * mid < target) lo = mid + 1; else hi = mid;
+  }
+  return lo;
 }
 
 }  // namespace
 
-void computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
-                   WallContacts& wall_contacts, const Walls& walls, StepStats& stats) {
-  double max_overlap = stats.max_overlap;
-  sphereSphereForces(m, bodies, spheres, pairs, max_overlap);
-  sphereWallForces(m, bodies, spheres, wall_contacts, walls, max_overlap);
-  stats.max_overlap = max_overlap;
-
+int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
+                  WallContacts& wall_contacts, const Walls& walls, StepStats& stats, double kick_dt) {
   const int n = bodies.count();
-  const Vec3 g = m.settings.gravity;
-#pragma omp parallel for num_threads(m.threads) schedule(static) if (n >= kParallelBodies)
-  for (int b = 0; b < n; ++b) {
-    Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-    for (int e = bodies.incident_start[b]; e < bodies.incident_start[b + 1]; ++e) {
-      const int entry = bodies.incident[e];
-      if (entry < 0) {
-        const ContactOutput& out = wall_contacts.out[-1 - entry];
-        force += out.force_i;
-        torque += out.torque_i;
-      } else {
-        const ContactOutput& out = pairs.out[entry >> 1];
-        if (entry & 1) {
-          force -= out.force_i;
-          torque += out.torque_j;
-        } else {
-          force += out.force_i;
-          torque += out.torque_i;
-        }
+  const bool parallel = n >= kParallelBodies || static_cast<long>(pairs.size()) >= kParallelItems;
+  double largest = 0;
+  int bad = n;
+  // One team for the whole stage: the contact laws of pairs and walls (no barrier between them), one barrier,
+  // then the per-body sums and kicks.
+#pragma omp parallel num_threads(m.threads) if (parallel)
+  {
+    sphereSphereForces(m, bodies, spheres, pairs, largest);
+    sphereWallForces(m, bodies, spheres, wall_contacts, walls, largest);
+#pragma omp barrier
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    const int begin = gatherSplit(bodies, t, nt), end = gatherSplit(bodies, t + 1, nt);
+    int my_bad = n;
+    for (int b = begin; b < end; ++b) {
+      sumBody(m, bodies, pairs, wall_contacts, b);
+      if (kick_dt > 0) {
+        kickBody(bodies, b, 0.5 * kick_dt);
+        if (my_bad == n && !finiteBody(bodies, b)) my_bad = b;
       }
     }
-    bodies.F_contact[b] = force;
-    bodies.F[b] = force + g / bodies.inv_mass[b];
-    bodies.T[b] = torque;
+#pragma omp critical(cubepack_first_bad_body)
+    bad = std::min(bad, my_bad);
   }
+  stats.max_overlap = std::max(stats.max_overlap, largest);
+  return bad < n ? bad : -1;
 }
 
 }  // namespace cubepack

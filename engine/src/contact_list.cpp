@@ -40,6 +40,7 @@ void buildWallCandidates(const Model& m, double skin, const Spheres& spheres, Wa
   old_history.swap(contacts.history);
   if (wall_count == 0) {
     contacts.out.clear();
+    contacts.touching.clear();
     return;
   }
   const std::vector<Vec3>& shift = walls.shift;  // moveWalls
@@ -71,7 +72,8 @@ void buildWallCandidates(const Model& m, double skin, const Spheres& spheres, Wa
     if (a < old_sphere.size() && std::int64_t(old_sphere[a]) * wall_count + old_wall[a] == key)
       contacts.history[c] = old_history[a];
   }
-  contacts.out.assign(contacts.size(), ContactOutput{});
+  contacts.out.resize(contacts.size());
+  contacts.touching.assign(contacts.size(), 1);
 }
 
 }  // namespace
@@ -154,7 +156,8 @@ void rebuildContactLists(const Model& m, ListSkin& skin, Bodies& bodies, Spheres
   const int rows = spheres.count();
   for (int i = 0; i < rows; ++i)
     for (int p = pairs.list.row_start[i]; p < pairs.list.row_start[i + 1]; ++p) pairs.first[p] = i;
-  pairs.out.assign(pairs.size(), ContactOutput{});
+  pairs.out.resize(pairs.size());
+  pairs.touching.assign(pairs.size(), 1);
 
   buildWallCandidates(m, skin.length, spheres, wall_contacts, walls);
   buildIncidence(bodies, spheres, pairs, wall_contacts);

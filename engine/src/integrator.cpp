@@ -34,11 +34,6 @@ inline void rotateAboutAxis(int k, double tau, const Vec3& inv_inertia, Vec3& L,
 
 namespace {
 
-inline void kick(Bodies& bodies, int b, double h) {
-  bodies.v[b] += (h * bodies.inv_mass[b]) * bodies.F[b];
-  bodies.L_body[b] += h * (bodies.q[b].conjugate() * bodies.T[b]);
-}
-
 inline void driftBody(Bodies& bodies, int b, double dt) {
   bodies.x[b] += dt * bodies.v[b];
   Vec3& L = bodies.L_body[b];
@@ -59,34 +54,28 @@ inline void driftBody(Bodies& bodies, int b, double dt) {
   q.normalize();
 }
 
-inline bool finiteBody(const Bodies& bodies, int b) {
+}  // namespace
+
+void kickBody(Bodies& bodies, int b, double h) {
+  bodies.v[b] += (h * bodies.inv_mass[b]) * bodies.F[b];
+  bodies.L_body[b] += h * (bodies.q[b].conjugate() * bodies.T[b]);
+}
+
+bool finiteBody(const Bodies& bodies, int b) {
   return bodies.x[b].allFinite() && bodies.v[b].allFinite() && bodies.L_body[b].allFinite() &&
          bodies.q[b].coeffs().allFinite();
 }
-
-}  // namespace
 
 void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, int threads) {
   const int n = bodies.count();
   double moved2 = 0;
 #pragma omp parallel for num_threads(threads) schedule(static) reduction(max : moved2) if (n >= kParallelBodies)
   for (int b = 0; b < n; ++b) {
-    kick(bodies, b, 0.5 * dt);
+    kickBody(bodies, b, 0.5 * dt);
     driftBody(bodies, b, dt);
     moved2 = std::max(moved2, placeSpheres(bodies, spheres, b));
   }
   spheres.max_moved = std::sqrt(moved2);
-}
-
-void kickAndCheck(Bodies& bodies, double dt, int threads, long step) {
-  const int n = bodies.count();
-  int bad = n;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(min : bad) if (n >= kParallelBodies)
-  for (int b = 0; b < n; ++b) {
-    kick(bodies, b, 0.5 * dt);
-    if (!finiteBody(bodies, b)) bad = std::min(bad, b);
-  }
-  if (bad < n) reportNonFinite(bodies, bad, step);
 }
 
 void reportNonFinite(const Bodies& bodies, int bad, long step) {

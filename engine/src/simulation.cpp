@@ -191,7 +191,7 @@ std::vector<ContactRecord> Simulation::contacts() const {
   const WallContacts& walls = s.wall_contacts;
   std::vector<ContactRecord> out;
   for (std::size_t p = 0; p < pairs.out.size(); ++p) {
-    if (!(pairs.out[p].overlap > 0)) continue;
+    if (!pairs.touching[p] || !(pairs.out[p].overlap > 0)) continue;
     const int i = pairs.first[p], j = pairs.list.partner[p];
     ContactRecord c;
     c.body_i = spheres.body[i];
@@ -205,7 +205,7 @@ std::vector<ContactRecord> Simulation::contacts() const {
     out.push_back(c);
   }
   for (std::size_t k = 0; k < walls.out.size(); ++k) {
-    if (!(walls.out[k].overlap > 0)) continue;
+    if (!walls.touching[k] || !(walls.out[k].overlap > 0)) continue;
     const int i = walls.sphere[k], wall = walls.wall[k];
     ContactRecord c;
     c.body_i = spheres.body[i];
@@ -318,11 +318,13 @@ void Simulation::restoreDynamicState(const DynamicState& d) {
   pairs.first = d.pair_sphere_i;
   pairs.history = d.pair_history;
   pairs.out.assign(pairs.first.size(), ContactOutput{});
+  pairs.touching.assign(pairs.first.size(), 1);
   WallContacts& wc = s.wall_contacts;
   wc.sphere = d.wall_sphere;
   wc.wall = d.wall_index;
   wc.history = d.wall_history;
   wc.out.assign(wc.sphere.size(), ContactOutput{});
+  wc.touching.assign(wc.sphere.size(), 1);
   if (lists_fit && d.lists_current) {
     s.spheres.pos_at_build = d.sphere_position_at_build;
     s.walls.shift_at_build = d.wall_shift_at_build;

@@ -91,7 +91,8 @@ struct PairContacts {
   PairList list;                    ///< second sphere of each pair: list.partner[p]; rows by first sphere
   std::vector<int> first;           ///< first sphere of each pair (the row of the compressed list)
   std::vector<Vec3> history;        ///< tangential displacement (m)
-  std::vector<ContactOutput> out;
+  std::vector<ContactOutput> out;   ///< valid where `touching`
+  std::vector<unsigned char> touching;  ///< touching at the last force evaluation (1 after a list build: unknown)
 
   std::size_t size() const { return list.size(); }
 };
@@ -100,7 +101,8 @@ struct PairContacts {
 struct WallContacts {
   std::vector<int> sphere, wall;
   std::vector<Vec3> history;        ///< tangential displacement (m)
-  std::vector<ContactOutput> out;
+  std::vector<ContactOutput> out;   ///< valid where `touching`
+  std::vector<unsigned char> touching;  ///< touching at the last force evaluation (1 after a list build: unknown)
 
   std::size_t size() const { return sphere.size(); }
 };
@@ -158,9 +160,12 @@ void rebuildContactLists(const Model& model, ListSkin& skin, Bodies& bodies, Sph
                                                                 // new candidate lists, history carried over
 void buildIncidence(Bodies& bodies, const Spheres& spheres, const PairContacts& pairs,
                     const WallContacts& wall_contacts);  // each body's contacts in a fixed order
-void computeForces(const Model& model, Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
-                   WallContacts& wall_contacts, const Walls& walls, StepStats& stats);  // contact laws, per-body sums
-void kickAndCheck(Bodies& bodies, double dt, int threads, long step);  // v, L kick; SimulationError if not finite
+// Contact laws, then per-body sums; with kick_dt > 0 each body is then kicked by kick_dt/2 and checked in the
+// same pass (the step's kickAndCheck). Returns the first body whose state is not finite, or -1.
+int computeForces(const Model& model, Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
+                  WallContacts& wall_contacts, const Walls& walls, StepStats& stats, double kick_dt = 0);
+void kickBody(Bodies& bodies, int b, double h);   // v += h F/m, L += h T
+bool finiteBody(const Bodies& bodies, int b);     // x, v, L and q all finite
 void reportNonFinite(const Bodies& bodies, int body, long step);  // throws SimulationError naming step and body
 
 }  // namespace cubepack

@@ -23,9 +23,11 @@ void rebuildIfNeeded(Simulation::State& s) {
   s.list_current = true;
 }
 
-void forces(Simulation::State& s) {
-  computeForces(s.model, s.bodies, s.spheres, s.pairs, s.wall_contacts, s.walls, s.stats);
+// Forces at the current positions; with kick_dt > 0 followed, body by body, by the closing half kick.
+void forces(Simulation::State& s, double kick_dt = 0) {
+  const int bad = computeForces(s.model, s.bodies, s.spheres, s.pairs, s.wall_contacts, s.walls, s.stats, kick_dt);
   s.forces_current = true;
+  if (bad >= 0) reportNonFinite(s.bodies, bad, s.step);
 }
 
 }  // namespace
@@ -40,8 +42,7 @@ void Simulation::step() {
   ++s.step;
   moveWalls(s.walls, s.time);  // the walls at t + dt
   rebuildIfNeeded(s);
-  forces(s);                   // F(t + dt), T(t + dt)
-  kickAndCheck(s.bodies, dt, threads, s.step);  // v(t + dt), L(t + dt); stop on a non-finite state
+  forces(s, dt);  // F(t + dt), T(t + dt); then kickAndCheck fused in: v(t + dt), L(t + dt), stop if not finite
 }
 
 void Simulation::evaluateForces() {
