@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -185,18 +186,21 @@ int main(int argc, char** argv) {
   const double phi_start = meanHeightFraction(sim, box_area);
   const long rebuilds_before = sim.stats().neighbor_rebuilds;
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   sim.run(steps);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // CPU time of all threads: on a loaded machine the wall time counts the waits for a core too.
+  const double cpu = double(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   const double bytes_per_cube = (residentBytes() - rss_before) / n;
   const double body_steps = double(n) * steps / wall;
   const int spheres = g_spheres_per_edge * g_spheres_per_edge * g_spheres_per_edge;
   long touching = 0;
   for (const ContactRecord& c : sim.contacts()) touching += c.body_j >= 0;
   std::printf("RESULT code=cubepack n=%d threads=%d steps=%ld wall_s=%.3f body_steps_per_s=%.4g sphere_steps_per_s=%.4g "
-              "phi_start=%.4f phi_end=%.4f spheres=%d rebuilds=%ld candidates_per_cube=%.1f contacts_per_cube=%.2f "
+              "phi_start=%.4f phi_end=%.4f cpu_s=%.3f spheres=%d rebuilds=%ld candidates_per_cube=%.1f contacts_per_cube=%.2f "
               "bytes_per_cube=%.0f max_overlap_over_L=%.4f\n",
               n, threads, steps, wall, body_steps, spheres * body_steps, phi_start, meanHeightFraction(sim, box_area),
-              spheres, sim.stats().neighbor_rebuilds - rebuilds_before, double(sim.stats().pair_count) / n,
+              cpu, spheres, sim.stats().neighbor_rebuilds - rebuilds_before, double(sim.stats().pair_count) / n,
               double(touching) / n, bytes_per_cube, sim.stats().max_overlap / kEdge);
   return 0;
 }

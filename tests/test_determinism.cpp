@@ -28,10 +28,18 @@ constexpr int kSide = 6;           // cubes per lattice row
 constexpr int kLayers = 5;
 constexpr long kSteps = 3000;
 
-// The state after kSteps, hashed with this test's code at the commit that introduced it (before the engine's
-// stages and state were regrouped). Re-pin only for a change that deliberately alters the floating-point
-// order of the step, and say so in its commit message.
-constexpr std::uint64_t kPinnedHash = 0x08170cfe74506916ull;
+// The state after kSteps. Where the compiler may fuse a multiply and an add into one FMA instruction (a target
+// with FMA, as -march=native on this machine) results differ in the last bits from a target without (the
+// sanitizer build), so each has its own pin. Re-pin only for a change that deliberately alters the
+// floating-point order of the step, and say so in its commit message.
+// Without FMA: the hash of the step as first pinned; unchanged by the contact law evaluated four contacts at a
+// time, which is the same arithmetic. With FMA: re-pinned for that change, where the compiler fuses different
+// pairs of operations in the vector code.
+#if defined(__FMA__)
+constexpr std::uint64_t kPinnedHash = 0x9f696dacbf80f6c3ull;
+#else
+constexpr std::uint64_t kPinnedHash = 0x6cb94d34a157a77bull;
+#endif
 
 /// FNV-1a over the bytes of doubles.
 struct Hash {

@@ -5,18 +5,58 @@
 
 #include <algorithm>
 
-#include "cubepack/contact_model.hpp"
+#include "contact_lanes.hpp"
 #include "simulation_state.hpp"
 
 namespace cubepack {
 
 namespace {
 
+// Touching contacts waiting for their law, in groups of four (contact_lanes.hpp): their kinematics, and what
+// the scatter needs besides the law's result. Filled lane by lane and evaluated when full, so that the lanes'
+// stores are long done when the law loads them as vectors.
+struct LaneBatch {
+  static constexpr int kGroups = 8, kSize = 4 * kGroups;
+  ContactLanes k[kGroups];
+  int count = 0;
+  long index[kSize];   ///< pair or wall contact
+  Vec3 arm_i[kSize], arm_j[kSize];
+  double overlap[kSize];
+
+  ContactLanes& lanes(int slot) { return k[slot >> 2]; }
+
+  // Evaluate the law on the waiting contacts and write each one's output and history. Never inlined: the one
+  // compiled copy serves every call, so the compiler's choice of fused multiply-adds is the same for every
+  // contact, whether its batch is flushed full or at the end of a thread's share.
+  __attribute__((noinline)) void flush(const PairParameters& law, double dt, std::vector<ContactOutput>& out, std::vector<Vec3>& history,
+             bool two_bodies) {
+    if (count == 0) return;
+    const int groups = (count + 3) / 4;
+    if (count % 4) k[groups - 1].pad(count % 4);
+    for (int g = 0; g < groups; ++g) {
+      ContactLanesOut f;
+      evaluateContactLanes(k[g], law, dt, f);
+      for (int l = 0; l < 4 && 4 * g + l < count; ++l) {
+        const int slot = 4 * g + l;
+        const Vec3 force(f.fx[l], f.fy[l], f.fz[l]), rolling(f.mx[l], f.my[l], f.mz[l]);
+        ContactOutput& o = out[index[slot]];
+        o.force_i = force;
+        o.torque_i = arm_i[slot].cross(force) + rolling;
+        if (two_bodies) o.torque_j = -arm_j[slot].cross(force) - rolling;
+        o.overlap = overlap[slot];
+        history[index[slot]] = Vec3(k[g].tx[l], k[g].ty[l], k[g].tz[l]);
+      }
+    }
+    count = 0;
+  }
+};
+
 // Called by every thread of the team: each takes its static share of the pairs.
 void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
                         double& largest) {
   const long count = static_cast<long>(pairs.size());
   const double dt = m.settings.time_step;
+  LaneBatch batch;
 #pragma omp for schedule(static) reduction(max : largest) nowait
   for (long p = 0; p < count; ++p) {
     const int i = pairs.first[p], j = pairs.list.partner[p];
@@ -31,33 +71,33 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
       }
       continue;
     }
-    ContactOutput& out = pairs.out[p];
     pairs.touching[p] = 1;
     const int bi = spheres.body[i], bj = spheres.body[j];
     const double dist = std::sqrt(dist2);
-    ContactKinematics k;
-    k.normal = d / dist;
-    k.overlap = ri + rj - dist;
-    k.R_bar = ri * rj / (ri + rj);
-    k.m_bar = 1.0 / (bodies.inv_mass[bi] + bodies.inv_mass[bj]);
-    const Vec3 point = spheres.pos[i] + (ri - 0.5 * k.overlap) * k.normal;
+    const Vec3 normal = d / dist;
+    const double overlap = ri + rj - dist;
+    const Vec3 point = spheres.pos[i] + (ri - 0.5 * overlap) * normal;
     // Across a periodic boundary sphere j's image sits at pos[i] + d: its arm is taken from there.
+    const int l = batch.count++;
     const Vec3 arm_i = point - bodies.x[bi], arm_j = (spheres.pos[j] - bodies.x[bj]) + (point - spheres.pos[i] - d);
-    k.v_rel = bodies.v[bj] + bodies.w[bj].cross(arm_j) - bodies.v[bi] - bodies.w[bi].cross(arm_i);
-    k.w_rel = bodies.w[bi] - bodies.w[bj];
-    const ContactForce f = evaluateContact(k, m.particle_pair, dt, pairs.history[p]);
-    out.force_i = f.force;
-    out.torque_i = arm_i.cross(f.force) + f.rolling_torque;
-    out.torque_j = -arm_j.cross(f.force) - f.rolling_torque;
-    out.overlap = k.overlap;
-    largest = std::max(largest, k.overlap);
+    batch.lanes(l).set(l & 3, normal, overlap, ri * rj / (ri + rj), 1.0 / (bodies.inv_mass[bi] + bodies.inv_mass[bj]),
+                bodies.v[bj] + bodies.w[bj].cross(arm_j) - bodies.v[bi] - bodies.w[bi].cross(arm_i),
+                bodies.w[bi] - bodies.w[bj], pairs.history[p]);
+    batch.index[l] = p;
+    batch.arm_i[l] = arm_i;
+    batch.arm_j[l] = arm_j;
+    batch.overlap[l] = overlap;
+    if (batch.count == LaneBatch::kSize) batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
+    largest = std::max(largest, overlap);
   }
+  batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
 }
 
 void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
                       const Walls& walls, double& largest) {
   const long count = static_cast<long>(contacts.size());
   const double dt = m.settings.time_step;
+  LaneBatch batch;
 #pragma omp for schedule(static) reduction(max : largest) nowait
   for (long c = 0; c < count; ++c) {
     const int i = contacts.sphere[c], wall = contacts.wall[c];
@@ -71,24 +111,20 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
       }
       continue;
     }
-    ContactOutput& out = contacts.out[c];
     contacts.touching[c] = 1;
     const int b = spheres.body[i];
-    ContactKinematics k;
-    k.normal = normal;
-    k.overlap = overlap;
-    k.R_bar = r;
-    k.m_bar = 1.0 / bodies.inv_mass[b];
-    const Vec3 point = spheres.pos[i] + (r - 0.5 * overlap) * k.normal;
+    const Vec3 point = spheres.pos[i] + (r - 0.5 * overlap) * normal;
     const Vec3 arm = point - bodies.x[b];
-    k.v_rel = walls.velocity[wall] - bodies.v[b] - bodies.w[b].cross(arm);
-    k.w_rel = bodies.w[b];
-    const ContactForce f = evaluateContact(k, m.wall_pair, dt, contacts.history[c]);
-    out.force_i = f.force;
-    out.torque_i = arm.cross(f.force) + f.rolling_torque;
-    out.overlap = overlap;
+    const int l = batch.count++;
+    batch.lanes(l).set(l & 3, normal, overlap, r, 1.0 / bodies.inv_mass[b], walls.velocity[wall] - bodies.v[b] - bodies.w[b].cross(arm),
+                bodies.w[b], contacts.history[c]);
+    batch.index[l] = c;
+    batch.arm_i[l] = arm;
+    batch.overlap[l] = overlap;
+    if (batch.count == LaneBatch::kSize) batch.flush(m.wall_pair, dt, contacts.out, contacts.history, false);
     largest = std::max(largest, overlap);
   }
+  batch.flush(m.wall_pair, dt, contacts.out, contacts.history, false);
 }
 
 // Body b's force and torque: its touching contacts summed in incidence order (pairs by index, then walls).
