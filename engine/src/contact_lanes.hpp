@@ -3,7 +3,7 @@
 // of four doubles (GCC vector extensions: AVX where the target has it, pairs of SSE2 registers or scalar code
 // where not). Every lane runs the same instructions, with each branch of the law computed and the lane's own
 // branch selected, so a contact's result does not depend on which lane, batch or thread it is evaluated in.
-// evaluateContact stays the reference: test_contact_lanes checks that both agree.
+// evaluateContact stays the reference: tests/test_contact_lanes.cpp checks that both agree.
 #include <cmath>
 #ifdef __AVX__
 #include <immintrin.h>
