@@ -13,6 +13,7 @@ add_library(cubepack_engine
   src/sphere_positions.cpp
   src/contact_list.cpp
   src/contact_forces.cpp
+  src/thread_team.cpp
   src/random_insertion.cpp
   src/snapshot.cpp
   src/vibrated_packing.cpp
@@ -20,3 +21,8 @@ add_library(cubepack_engine
 )
 target_include_directories(cubepack_engine PUBLIC include PRIVATE src)
 target_link_libraries(cubepack_engine PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX)
+# No contraction of a multiply and an add into one FMA instruction: where the compiler would fuse depends on
+# how it inlines and arranges the code, so with contraction the same arithmetic could round differently in
+# two copies of one function (a contact's force would depend on the batch or thread it was computed in), and
+# builds for targets with and without FMA would disagree. Without it every result follows from the source.
+target_compile_options(cubepack_engine PRIVATE -ffp-contract=off)

@@ -28,15 +28,14 @@ constexpr int kSide = 6;           // cubes per lattice row
 constexpr int kLayers = 5;
 constexpr long kSteps = 3000;
 
-// The state after kSteps. Where the compiler may fuse a multiply and an add into one FMA instruction (a target
-// with FMA, as -march=native on this machine) results differ in the last bits from a target without (the
-// sanitizer build), so each has its own pin. Re-pin only for a change that deliberately alters the
-// floating-point order of the step, and say so in its commit message.
-// Without FMA: the hash of the step as first pinned; unchanged by the contact law evaluated four contacts at a
-// time, which is the same arithmetic. With FMA: re-pinned for that change, where the compiler fuses different
-// pairs of operations in the vector code.
+// The state after kSteps. A build for a target with AVX and FMA (-march=native on this machine) and one for
+// a plain x86-64 (the sanitizer build) differ in the last bits, so each has its own pin. Re-pin only for a
+// change that deliberately alters the floating-point order of the step, and say so in its commit message.
+// Plain x86-64: the hash of the step as first pinned, never changed since. AVX and FMA: re-pinned when the
+// engine stopped letting the compiler fuse multiplies and adds (-ffp-contract=off), which it had done in
+// different places in different copies of the same code.
 #if defined(__FMA__)
-constexpr std::uint64_t kPinnedHash = 0x9f696dacbf80f6c3ull;
+constexpr std::uint64_t kPinnedHash = 0x65b99af583e78a1full;
 #else
 constexpr std::uint64_t kPinnedHash = 0x6cb94d34a157a77bull;
 #endif

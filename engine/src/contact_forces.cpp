@@ -1,8 +1,6 @@
 // Contact forces: the contact law on every candidate pair (each pair writes only its own output), then each
 // body sums its contacts in a fixed order. No two threads ever add into the same body, so the result does not
 // depend on the thread count.
-#include <omp.h>
-
 #include <algorithm>
 
 #include "contact_lanes.hpp"
@@ -51,14 +49,12 @@ struct LaneBatch {
   }
 };
 
-// Called by every thread of the team: each takes its static share of the pairs.
+// Called by every member of the team with its share of the pairs; `largest` is the member's own.
 void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
-                        double& largest) {
-  const long count = static_cast<long>(pairs.size());
+                        long begin, long end, double& largest) {
   const double dt = m.settings.time_step;
   LaneBatch batch;
-#pragma omp for schedule(static) reduction(max : largest) nowait
-  for (long p = 0; p < count; ++p) {
+  for (long p = begin; p < end; ++p) {
     const int i = pairs.first[p], j = pairs.list.partner[p];
     const double ri = spheres.radius[i], rj = spheres.radius[j];
     const Vec3 d = m.periodicity.minimumImage(spheres.pos[j] - spheres.pos[i]);
@@ -94,12 +90,10 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
 }
 
 void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
-                      const Walls& walls, double& largest) {
-  const long count = static_cast<long>(contacts.size());
+                      const Walls& walls, long begin, long end, double& largest) {
   const double dt = m.settings.time_step;
   LaneBatch batch;
-#pragma omp for schedule(static) reduction(max : largest) nowait
-  for (long c = 0; c < count; ++c) {
+  for (long c = begin; c < end; ++c) {
     const int i = contacts.sphere[c], wall = contacts.wall[c];
     const double r = spheres.radius[i];
     Vec3 normal;
@@ -176,32 +170,40 @@ int gatherSplit(const Bodies& bodies, int t, int threads) {
 }  // namespace
 
 int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
-                  WallContacts& wall_contacts, const Walls& walls, StepStats& stats, double kick_dt) {
+                  WallContacts& wall_contacts, const Walls& walls, StepStats& stats, ThreadTeam* team,
+                  double kick_dt) {
   const int n = bodies.count();
-  const bool parallel = n >= kParallelBodies || static_cast<long>(pairs.size()) >= kParallelItems;
-  double largest = 0;
-  int bad = n;
+  const long pair_count = static_cast<long>(pairs.size()), wall_count = static_cast<long>(wall_contacts.size());
+  const int members = membersFor(team, n >= kParallelBodies || pair_count >= kParallelItems);
+  struct alignas(64) Slot {
+    double largest = 0;
+    int bad = 0;
+  };
+  Slot slots[ThreadTeam::kMaxSize];
   // One team for the whole stage: the contact laws of pairs and walls (no barrier between them), one barrier,
   // then the per-body sums and kicks.
-#pragma omp parallel num_threads(m.threads) if (parallel)
-  {
-    sphereSphereForces(m, bodies, spheres, pairs, largest);
-    sphereWallForces(m, bodies, spheres, wall_contacts, walls, largest);
-#pragma omp barrier
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    const int begin = gatherSplit(bodies, t, nt), end = gatherSplit(bodies, t + 1, nt);
-    int my_bad = n;
-    for (int b = begin; b < end; ++b) {
+  forEachMember(team, members, [&](int t, int nt) {
+    double largest = 0;
+    sphereSphereForces(m, bodies, spheres, pairs, shareBegin(pair_count, t, nt), shareBegin(pair_count, t + 1, nt), largest);
+    sphereWallForces(m, bodies, spheres, wall_contacts, walls, shareBegin(wall_count, t, nt),
+                     shareBegin(wall_count, t + 1, nt), largest);
+    if (nt > 1) team->barrier();
+    int bad = n;
+    for (int b = gatherSplit(bodies, t, nt), end = gatherSplit(bodies, t + 1, nt); b < end; ++b) {
       sumBody(m, bodies, pairs, wall_contacts, b);
       if (kick_dt > 0) {
         kickBody(bodies, b, 0.5 * kick_dt);
-        if (my_bad == n && !finiteBody(bodies, b)) my_bad = b;
+        if (bad == n && !finiteBody(bodies, b)) bad = b;
       }
     }
-#pragma omp critical(cubepack_first_bad_body)
-    bad = std::min(bad, my_bad);
+    slots[t].largest = largest;
+    slots[t].bad = bad;
+  });
+  int bad = n;
+  for (int t = 0; t < members; ++t) {
+    stats.max_overlap = std::max(stats.max_overlap, slots[t].largest);
+    bad = std::min(bad, slots[t].bad);
   }
-  stats.max_overlap = std::max(stats.max_overlap, largest);
   return bad < n ? bad : -1;
 }
 

@@ -66,15 +66,22 @@ bool finiteBody(const Bodies& bodies, int b) {
          bodies.q[b].coeffs().allFinite();
 }
 
-void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, int threads) {
+void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, ThreadTeam* team) {
   const int n = bodies.count();
+  struct alignas(64) Slot { double moved2 = 0; };
+  Slot slots[ThreadTeam::kMaxSize];
+  const int members = membersFor(team, n >= kParallelBodies);
+  forEachMember(team, members, [&](int t, int members) {
+    double moved2 = 0;
+    for (int b = shareBegin(n, t, members), end = shareBegin(n, t + 1, members); b < end; ++b) {
+      kickBody(bodies, b, 0.5 * dt);
+      driftBody(bodies, b, dt);
+      moved2 = std::max(moved2, placeSpheres(bodies, spheres, b));
+    }
+    slots[t].moved2 = moved2;
+  });
   double moved2 = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : moved2) if (n >= kParallelBodies)
-  for (int b = 0; b < n; ++b) {
-    kickBody(bodies, b, 0.5 * dt);
-    driftBody(bodies, b, dt);
-    moved2 = std::max(moved2, placeSpheres(bodies, spheres, b));
-  }
+  for (int t = 0; t < members; ++t) moved2 = std::max(moved2, slots[t].moved2);
   spheres.max_moved = std::sqrt(moved2);
 }
 

@@ -1,9 +1,11 @@
 #pragma once
 // The hot state of a Simulation in flat arrays, one per field, addressed by index (private to the engine).
+#include <memory>
 #include <vector>
 
 #include "cubepack/neighbor_grid.hpp"
 #include "cubepack/simulation.hpp"
+#include "thread_team.hpp"
 
 namespace cubepack {
 
@@ -141,6 +143,8 @@ struct Simulation::State {
   PairContacts pairs;
   WallContacts wall_contacts;
   Walls walls;
+
+  std::unique_ptr<ThreadTeam> team;  ///< the threads of the hot stages, made at the first step (threads > 1)
 };
 
 // Below these sizes a loop runs on one thread: forking and joining threads would cost more than the work, and
@@ -148,10 +152,29 @@ struct Simulation::State {
 inline constexpr int kParallelBodies = 128;
 inline constexpr long kParallelItems = 4096;
 
+/// How many members of `team` share a stage: all of them, or only the caller when there is no team or the
+/// work is too small to share.
+inline int membersFor(const ThreadTeam* team, bool worth_sharing) {
+  return team != nullptr && worth_sharing ? team->size() : 1;
+}
+
+/// job(member, members) on members 0 .. members - 1 of `team` (members from membersFor).
+template <class Job>
+void forEachMember(ThreadTeam* team, int members, Job&& job) {
+  if (members == 1) {
+    job(0, 1);
+    return;
+  }
+  team->run([&](int member) { job(member, members); });
+}
+
+/// Member t's share [begin, end) of n items split evenly among `members`.
+inline long shareBegin(long n, int t, int members) { return n * t / members; }
+
 // Stages of the time step (docs/step.md), each in its own file; each names the groups it reads (const) and
 // writes.
 void moveWalls(Walls& walls, double t);  // each wall's displacement and velocity at t
-void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, int threads);  // v, L kick; x, q drift; spheres
+void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, ThreadTeam* team);  // v, L kick; x, q drift; spheres
 void updateSpheres(Bodies& bodies, Spheres& spheres, int threads);  // sphere positions, body ω, max_moved
 double placeSpheres(Bodies& bodies, Spheres& spheres, int b);  // the same for body b; its largest squared displacement
 bool listsNeedRebuild(const Spheres& spheres, const Walls& walls, double skin);  // may a gap have closed by the skin?
@@ -163,7 +186,8 @@ void buildIncidence(Bodies& bodies, const Spheres& spheres, const PairContacts& 
 // Contact laws, then per-body sums; with kick_dt > 0 each body is then kicked by kick_dt/2 and checked in the
 // same pass (the step's kickAndCheck). Returns the first body whose state is not finite, or -1.
 int computeForces(const Model& model, Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
-                  WallContacts& wall_contacts, const Walls& walls, StepStats& stats, double kick_dt = 0);
+                  WallContacts& wall_contacts, const Walls& walls, StepStats& stats, ThreadTeam* team,
+                  double kick_dt = 0);
 void kickBody(Bodies& bodies, int b, double h);   // v += h F/m, L += h T
 bool finiteBody(const Bodies& bodies, int b);     // x, v, L and q all finite
 void reportNonFinite(const Bodies& bodies, int body, long step);  // throws SimulationError naming step and body

@@ -25,7 +25,8 @@ void rebuildIfNeeded(Simulation::State& s) {
 
 // Forces at the current positions; with kick_dt > 0 followed, body by body, by the closing half kick.
 void forces(Simulation::State& s, double kick_dt = 0) {
-  const int bad = computeForces(s.model, s.bodies, s.spheres, s.pairs, s.wall_contacts, s.walls, s.stats, kick_dt);
+  const int bad = computeForces(s.model, s.bodies, s.spheres, s.pairs, s.wall_contacts, s.walls, s.stats, s.team.get(),
+                                kick_dt);
   s.forces_current = true;
   if (bad >= 0) reportNonFinite(s.bodies, bad, s.step);
 }
@@ -35,9 +36,9 @@ void forces(Simulation::State& s, double kick_dt = 0) {
 void Simulation::step() {
   State& s = *s_;
   const double dt = s.model.settings.time_step;
-  const int threads = s.model.threads;
+  if (!s.team && s.model.threads > 1) s.team = std::make_unique<ThreadTeam>(s.model.threads);
   if (!s.forces_current) evaluateForces();  // first step, or the state was changed from outside
-  kickDriftAndPlace(s.bodies, s.spheres, dt, threads);  // v(t + dt/2), L(t + dt/2) from F(t), T(t); x(t + dt), q(t + dt); spheres follow
+  kickDriftAndPlace(s.bodies, s.spheres, dt, s.team.get());  // v(t + dt/2), L(t + dt/2) from F(t), T(t); x(t + dt), q(t + dt); spheres follow
   s.time += dt;
   ++s.step;
   moveWalls(s.walls, s.time);  // the walls at t + dt
