@@ -164,6 +164,11 @@ void rebuildContactLists(const Model& m, ListSkin& skin, Bodies& bodies, Spheres
 
   spheres.pos_at_build = spheres.pos;
   spheres.max_moved = 0;
+  spheres.moved_exact = true;
+  bodies.x_at_build = bodies.x;
+  bodies.q_at_build = bodies.q;
+  findActiveSpheres(bodies, spheres, pairs, wall_contacts);
+  spheres.bounds_known = true;
   walls.shift_at_build = walls.shift;
   ++stats.neighbor_rebuilds;
   stats.pair_count = static_cast<long>(pairs.size() + wall_contacts.size());

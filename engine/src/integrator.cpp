@@ -71,18 +71,21 @@ void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, ThreadTeam* 
   struct alignas(64) Slot { double moved2 = 0; };
   Slot slots[ThreadTeam::kMaxSize];
   const int members = membersFor(team, n >= kParallelBodies);
+  // With the active lists known only their spheres are placed, and max_moved is a bound; otherwise all, exactly.
+  const bool bounds = spheres.bounds_known;
   forEachMember(team, members, [&](int t, int members) {
-    double moved2 = 0;
+    double moved = 0;
     for (int b = shareBegin(n, t, members), end = shareBegin(n, t + 1, members); b < end; ++b) {
       kickBody(bodies, b, 0.5 * dt);
       driftBody(bodies, b, dt);
-      moved2 = std::max(moved2, placeSpheres(bodies, spheres, b));
+      moved = std::max(moved, bounds ? placeActiveSpheres(bodies, spheres, b) : placeSpheres(bodies, spheres, b));
     }
-    slots[t].moved2 = moved2;
+    slots[t].moved2 = moved;
   });
-  double moved2 = 0;
-  for (int t = 0; t < members; ++t) moved2 = std::max(moved2, slots[t].moved2);
-  spheres.max_moved = std::sqrt(moved2);
+  double moved = 0;
+  for (int t = 0; t < members; ++t) moved = std::max(moved, slots[t].moved2);
+  spheres.max_moved = bounds ? moved : std::sqrt(moved);
+  spheres.moved_exact = !bounds;
 }
 
 void reportNonFinite(const Bodies& bodies, int bad, long step) {

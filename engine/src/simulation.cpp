@@ -65,6 +65,12 @@ int Simulation::addBody(const BodyInit& body) {
     spheres.pos_at_build.push_back(body.position);
   }
   bodies.sphere_begin.push_back(spheres.count());
+  double reach = 0;
+  for (int k = bodies.sphere_begin[b]; k < bodies.sphere_begin[b + 1]; ++k) reach = std::max(reach, spheres.local[k].norm());
+  bodies.reach.push_back(reach);
+  bodies.x_at_build.push_back(body.position);
+  bodies.q_at_build.push_back(Quat::Identity());
+  spheres.bounds_known = false;
   for (std::size_t k = 0; k < t.radii.size(); ++k)
     if (t.surface[k]) {
       spheres.min_radius = std::min(spheres.min_radius, t.radii[k]);
@@ -221,7 +227,7 @@ std::vector<ContactRecord> Simulation::contacts() const {
 
 Simulation::Overlap Simulation::largestOverlap() {
   State& s = *s_;
-  updateSpheres(s.bodies, s.spheres, s.model.threads);
+  updateSpheres(s.bodies, s.spheres, s.team.get());
   const Spheres& spheres = s.spheres;
   const Periodicity& periodicity = s.model.periodicity;
   Overlap worst;
@@ -334,7 +340,8 @@ void Simulation::restoreDynamicState(const DynamicState& d) {
   } else {
     s.list_current = false;
   }
-  updateSpheres(bodies, s.spheres, s.model.threads);
+  s.spheres.bounds_known = false;  // the bodies' poses at the build are not in a checkpoint: place every sphere
+  updateSpheres(bodies, s.spheres, s.team.get());                //   until the next build
   s.forces_current = d.forces_current;
 }
 

@@ -66,6 +66,9 @@ struct Bodies {
   std::vector<Vec3> F, T;          ///< total force (with gravity) and torque, world frame
   std::vector<Vec3> F_contact;     ///< contact part of F
   std::vector<int> sphere_begin{0};  ///< surface spheres of body b: sphere_begin[b] .. sphere_begin[b+1]-1
+  std::vector<double> reach;       ///< largest distance of a surface sphere centre from the body's centre (m)
+  std::vector<Vec3> x_at_build;    ///< x when the lists were built
+  std::vector<Quat> q_at_build;    ///< q when the lists were built
   // The contacts body b takes part in, incident[incident_start[b]] .. incident[incident_start[b+1]-1], in a
   // fixed order, so forces are summed the same way on any thread count: entry e >= 0 is pair e/2 on side e%2
   // (0: i, 1: j); e < 0 is wall contact -1-e.
@@ -81,7 +84,14 @@ struct Spheres {
   std::vector<double> radius;
   std::vector<Vec3> pos;            ///< centre, world frame (m)
   std::vector<Vec3> pos_at_build;   ///< centre when the lists were built
-  double max_moved = 0;             ///< largest displacement since the lists were built (m)
+  double max_moved = 0;             ///< largest displacement since the lists were built (m), or a bound of it
+  bool moved_exact = true;          ///< max_moved is the exact largest displacement, not a bound
+  // The spheres in some candidate pair or wall candidate, by body: active[active_begin[b]] ..
+  // active[active_begin[b+1]-1]. Between list builds only these are placed each step (the others cannot touch
+  // anything before the lists are rebuilt), and a bound of every sphere's displacement from the bodies' motion
+  // since the build says whether the exact displacement must be computed.
+  std::vector<int> active_begin, active;
+  bool bounds_known = false;        ///< active lists and the bodies' poses at the build are set
   double min_radius = 1e300;        ///< smallest radius (m)
   double max_radius = 0;            ///< largest (m)
 
@@ -175,8 +185,12 @@ inline long shareBegin(long n, int t, int members) { return n * t / members; }
 // writes.
 void moveWalls(Walls& walls, double t);  // each wall's displacement and velocity at t
 void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, ThreadTeam* team);  // v, L kick; x, q drift; spheres
-void updateSpheres(Bodies& bodies, Spheres& spheres, int threads);  // sphere positions, body ω, max_moved
+void updateSpheres(Bodies& bodies, Spheres& spheres, ThreadTeam* team);  // every sphere placed, body ω, exact max_moved
 double placeSpheres(Bodies& bodies, Spheres& spheres, int b);  // the same for body b; its largest squared displacement
+double placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b);  // body ω, active spheres placed; a bound of
+                                                                      // its spheres' displacement
+void findActiveSpheres(const Bodies& bodies, Spheres& spheres, const PairContacts& pairs,
+                       const WallContacts& wall_contacts);  // the active lists, after a list build
 bool listsNeedRebuild(const Spheres& spheres, const Walls& walls, double skin);  // may a gap have closed by the skin?
 void rebuildContactLists(const Model& model, ListSkin& skin, Bodies& bodies, Spheres& spheres, PairContacts& pairs,
                          WallContacts& wall_contacts, Walls& walls, StepStats& stats);  // wrap periodic bodies,

@@ -18,6 +18,10 @@ void moveWalls(Walls& walls, double t) {
 namespace {
 
 void rebuildIfNeeded(Simulation::State& s) {
+  // Where max_moved is only a bound that allows a rebuild, every sphere is placed and the exact displacement
+  // decides, so the lists are rebuilt at exactly the steps they would be with every sphere placed each step.
+  if (!s.spheres.moved_exact && (!s.list_current || listsNeedRebuild(s.spheres, s.walls, s.skin.length)))
+    updateSpheres(s.bodies, s.spheres, s.team.get());
   if (s.list_current && !listsNeedRebuild(s.spheres, s.walls, s.skin.length)) return;
   rebuildContactLists(s.model, s.skin, s.bodies, s.spheres, s.pairs, s.wall_contacts, s.walls, s.stats);
   s.list_current = true;
@@ -48,7 +52,7 @@ void Simulation::step() {
 
 void Simulation::evaluateForces() {
   State& s = *s_;
-  updateSpheres(s.bodies, s.spheres, s.model.threads);
+  updateSpheres(s.bodies, s.spheres, s.team.get());
   rebuildIfNeeded(s);
   forces(s);
 }

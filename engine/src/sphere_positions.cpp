@@ -18,12 +18,51 @@ double placeSpheres(Bodies& bodies, Spheres& spheres, int b) {
   return moved2;
 }
 
-void updateSpheres(Bodies& bodies, Spheres& spheres, int threads) {
+double placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b) {
+  const Mat3 R = bodies.q[b].toRotationMatrix();
+  bodies.w[b] = R * bodies.L_body[b].cwiseProduct(bodies.inv_inertia[b]);
+  for (int a = spheres.active_begin[b]; a < spheres.active_begin[b + 1]; ++a) {
+    const int k = spheres.active[a];
+    spheres.pos[k] = bodies.x[b] + R * spheres.local[k];
+  }
+  // A sphere at distance l from the centre moves by at most |dx| + 2 sin(theta/2) l when the body moves by dx
+  // and turns by theta; sin(theta/2) is the length of the vector part of the turn's quaternion. The margin
+  // covers rounding.
+  const Quat turn = bodies.q_at_build[b].conjugate() * bodies.q[b];
+  const double bound = (bodies.x[b] - bodies.x_at_build[b]).norm() + 2 * turn.vec().norm() * bodies.reach[b];
+  return bound * (1 + 1e-9) + 1e-12;
+}
+
+void updateSpheres(Bodies& bodies, Spheres& spheres, ThreadTeam* team) {
   const int n = bodies.count();
+  struct alignas(64) Slot { double moved2 = 0; };
+  Slot slots[ThreadTeam::kMaxSize];
+  const int members = membersFor(team, n >= kParallelBodies);
+  forEachMember(team, members, [&](int t, int nt) {
+    double moved2 = 0;
+    for (int b = shareBegin(n, t, nt), end = shareBegin(n, t + 1, nt); b < end; ++b)
+      moved2 = std::max(moved2, placeSpheres(bodies, spheres, b));
+    slots[t].moved2 = moved2;
+  });
   double moved2 = 0;
-#pragma omp parallel for num_threads(threads) schedule(static) reduction(max : moved2) if (n >= kParallelBodies)
-  for (int b = 0; b < n; ++b) moved2 = std::max(moved2, placeSpheres(bodies, spheres, b));
+  for (int t = 0; t < members; ++t) moved2 = std::max(moved2, slots[t].moved2);
   spheres.max_moved = std::sqrt(moved2);
+  spheres.moved_exact = true;
+}
+
+void findActiveSpheres(const Bodies& bodies, Spheres& spheres, const PairContacts& pairs,
+                       const WallContacts& wall_contacts) {
+  std::vector<char> in_list(spheres.count(), 0);
+  for (std::size_t p = 0; p < pairs.size(); ++p) in_list[pairs.first[p]] = in_list[pairs.list.partner[p]] = 1;
+  for (int sphere : wall_contacts.sphere) in_list[sphere] = 1;
+  const int n = bodies.count();
+  spheres.active_begin.assign(n + 1, 0);
+  spheres.active.clear();
+  for (int b = 0; b < n; ++b) {
+    for (int k = bodies.sphere_begin[b]; k < bodies.sphere_begin[b + 1]; ++k)
+      if (in_list[k]) spheres.active.push_back(k);
+    spheres.active_begin[b + 1] = static_cast<int>(spheres.active.size());
+  }
 }
 
 }  // namespace cubepack

@@ -60,7 +60,9 @@ void ThreadTeam::finish() {
 }
 
 void ThreadTeam::work(int member) {
-  std::uint32_t seen = generation_.load(std::memory_order_acquire);
+  // The generation the team was made with, not the current one: a worker that starts late must still take
+  // the first job, which may already have been announced.
+  std::uint32_t seen = 0;
   for (;;) {
     awaitChange(generation_, seen);
     seen = generation_.load(std::memory_order_acquire);
