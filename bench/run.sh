@@ -5,10 +5,13 @@
 #
 # usage: bash bench/run.sh [--quick] [--n N] [--settle-only]
 #   --quick        N = 500 only, 2000 steps (smoke test)
-#   --n N          only this bed size, 500 or 2000 (default: both)
+#   --n N          only this bed size, 500 or 2000 (default: both, and cubepack's rows of the 64-sphere
+#                  cube at N = 2000 and of N = 20 000)
 #   --settle-only  only build the LIGGGHTS beds (cached in $W/liggghts), time nothing
 # env:   W             work folder (default /tmp/cubepack-bench): beds, logs, results.csv
 #        CUBEPACK_BENCH use this driver binary instead of building build/bench/vibration_bench
+#        CUBEPACK_BEFORE a second driver binary (e.g. of an older commit) timed on every cubepack row too, as
+#                      code=before, and compared in the ratios
 #        LIGGGHTS_TIMEOUT  limit per timed LIGGGHTS run in seconds (default 3600; settling: 4 times that)
 set -euo pipefail
 
@@ -58,6 +61,7 @@ install_liggghts() {
 }
 
 CPB=${CUBEPACK_BENCH:-}
+BEFORE=${CUBEPACK_BEFORE:-}
 build_cubepack() {
   if [ -n "$CPB" ]; then
     [ -x "$CPB" ] || die "CUBEPACK_BENCH=$CPB is not an executable"
@@ -154,16 +158,19 @@ check_result() {   # a RESULT line must have every field, numeric where it shoul
 }
 
 # ---------------------------------------------------------------- 2. timed runs
-run_cubepack() {   # run_cubepack N THREADS STEPS
-  local n=$1 t=$2 s=$3 log=$W/cubepack-n$1-t$2.log
+run_cubepack() {   # run_cubepack N THREADS STEPS [SPHERES_PER_EDGE [TILES]]  (env DRIVER, CODE: which binary, as what)
+  local n=$1 t=$2 s=$3 edge=${4:-3} tiles=${5:-}
+  local drv=${DRIVER:-$CPB} code=${CODE:-cubepack}
+  local log=$W/$code-n$n-e$edge-t$t.log
   local note=""; [ "$t" = 1 ] && note="; it settles and caches its bed first if it has none"
-  say "cubepack N=$n threads=$t steps=$s (log: $log$note)"
+  say "$code N=$n spheres/edge=$edge threads=$t steps=$s${tiles:+ tiles=$tiles} (log: $log$note)"
   local rc=0
-  "$CPB" --n "$n" --threads "$t" --steps "$s" --work "$W" > "$log" 2>&1 || rc=$?
+  "$drv" --n "$n" --threads "$t" --steps "$s" --work "$W" --spheres-per-edge "$edge" ${tiles:+--tile $tiles} > "$log" 2>&1 || rc=$?
   if [ $rc != 0 ]; then tail -n 20 "$log" >&2; die "cubepack driver failed (exit $rc), see $log"; fi
   local line; line=$(grep '^RESULT ' "$log" | tail -n 1) || die "no RESULT line from the cubepack driver (see $log)"
+  line=${line/code=cubepack/code=$code}
   local why; why=$(check_result "$line") || die "bad RESULT line from cubepack ($why): $line"
-  [ "$(kv "$line" code)" = cubepack ] && [ "$(kv "$line" n)" = "$n" ] && [ "$(kv "$line" threads)" = "$t" ] &&
+  [ "$(kv "$line" code)" = "$code" ] && [ "$(kv "$line" n)" = "$n" ] && [ "$(kv "$line" threads)" = "$t" ] &&
     [ "$(kv "$line" steps)" = "$s" ] || die "cubepack RESULT does not match the run (N=$n threads=$t steps=$s): $line"
   echo "   $line"
   echo "$line" >> "$RESULTS"
@@ -192,38 +199,47 @@ run_liggghts() {   # run_liggghts N RANKS STEPS
 # ---------------------------------------------------------------- 3. report
 report() {
   local csv=$W/results.csv
-  echo "code,n,threads,steps,wall_s,body_steps_per_s,sphere_steps_per_s,phi_start,phi_end" > "$csv"
+  echo "code,n,threads,steps,wall_s,body_steps_per_s,sphere_steps_per_s,phi_start,phi_end,spheres,cpu_s,bytes_per_cube" > "$csv"
   while read -r line; do
-    local row="" k
-    for k in code n threads steps wall_s body_steps_per_s sphere_steps_per_s phi_start phi_end; do
-      row+="${row:+,}$(kv "$line" $k)"
+    local row="" k v
+    for k in code n threads steps wall_s body_steps_per_s sphere_steps_per_s phi_start phi_end spheres cpu_s bytes_per_cube; do
+      v=$(kv "$line" $k); [ $k = spheres ] && [ -z "$v" ] && v=27
+      row+="${row:+,}$v"
     done
     echo "$row" >> "$csv"
   done < "$RESULTS"
 
   echo
   echo "Results ($(nproc) cores; load average at the start: $LOAD0; at the end: $(cut -d' ' -f1-3 /proc/loadavg))"
-  awk -F, 'NR == 1 { printf "%-9s %5s %8s %6s %9s %13s %15s %11s\n", "code", "N", "thr/rk", "steps", "wall s",
-                     "body-steps/s", "sphere-steps/s", "phi st/end"; next }
-           { printf "%-9s %5d %8d %6d %9.3f %13.4g %15.4g %5.3f/%5.3f\n", $1, $2, $3, $4, $5, $6, $7, $8, $9 }' "$csv"
+  awk -F, 'NR == 1 { printf "%-9s %3s %6s %8s %6s %9s %9s %13s %15s %11s %9s\n", "code", "sph", "N", "thr/rk", "steps", "wall s",
+                     "cpu s", "body-steps/s", "sphere-steps/s", "phi st/end", "B/cube"; next }
+           { printf "%-9s %3d %6d %8d %6d %9.3f %9s %13.4g %15.4g %5.3f/%5.3f %9s\n", $1, $10, $2, $3, $4, $5, $11, $6, $7, $8, $9, $12 }' "$csv"
 
   echo
-  echo "Ratios measured in this run:"
-  awk -F, 'NR > 1 { v[$1 "," $2 "," $3] = $7; ns[$2] = 1 }
+  echo "Ratios measured in this run (sphere-steps/s; before: \$CUBEPACK_BEFORE):"
+  awk -F, 'NR > 1 { v[$1 "," $10 "," $2 "," $3] = $7; ns[$2] = 1; codes[$1] = 1 }
            function r(a, b) { return (a == "" || b == "" || b == 0) ? "n/a" : sprintf("%.2f", a / b) }
            END {
              split("500 2000", order, " ")
              for (i = 1; i <= 2; i++) {
-               n = order[i]; if (!(n in ns)) continue
+               n = order[i]; if (!(("liggghts,27," n ",1") in v)) continue
                printf "  N=%-5d cubepack/LIGGGHTS throughput (> 1: cubepack faster) at 1 core: %s, at 2 cores: %s\n", n,
-                      r(v["cubepack," n ",1"], v["liggghts," n ",1"]), r(v["cubepack," n ",2"], v["liggghts," n ",2"])
+                      r(v["cubepack,27," n ",1"], v["liggghts,27," n ",1"]), r(v["cubepack,27," n ",2"], v["liggghts,27," n ",2"])
                printf "  N=%-5d speed-up 2 cores/1 core: cubepack %s, LIGGGHTS %s\n", n,
-                      r(v["cubepack," n ",2"], v["cubepack," n ",1"]), r(v["liggghts," n ",2"], v["liggghts," n ",1"])
+                      r(v["cubepack,27," n ",2"], v["cubepack,27," n ",1"]), r(v["liggghts,27," n ",2"], v["liggghts,27," n ",1"])
              }
              for (t = 1; t <= 2; t++)
-               printf "  cubepack cost per sphere-step at N=2000 over N=500 (1: linear scaling), %d thread%s: %s\n", t, (t > 1 ? "s" : ""),
-                      r(v["cubepack,500," t], v["cubepack,2000," t])
-           }' "$csv"
+               printf "  cubepack cost per sphere-step at N=2000 over N=500 (1: linear scaling), %d thread%s: %s; N=20000 over N=2000: %s\n",
+                      t, (t > 1 ? "s" : ""), r(v["cubepack,27,500," t], v["cubepack,27,2000," t]), r(v["cubepack,27,2000," t], v["cubepack,27,20000," t])
+             printf "  64-sphere cube, N=2000: speed-up 2 cores/1 core %s\n", r(v["cubepack,64,2000,2"], v["cubepack,64,2000,1"])
+             if ("before" in codes)
+               for (k in v) {
+                 split(k, f, ",")
+                 if (f[1] != "cubepack" || !(("before," f[2] "," f[3] "," f[4]) in v)) continue
+                 printf "  cubepack now/before, %d spheres, N=%d, %d thread%s: %s\n", f[2], f[3], f[4], (f[4] > 1 ? "s" : ""),
+                        r(v[k], v["before," f[2] "," f[3] "," f[4]])
+               }
+           }' "$csv" | sort
   echo
   echo "RESULT lines: $csv"
 }
@@ -238,7 +254,22 @@ for n in "${NS[@]}"; do settle_liggghts "$n"; done
 build_cubepack
 for n in "${NS[@]}"; do
   s=$(steps_for "$n")
-  for t in 1 2; do run_cubepack "$n" "$t" "$s"; done
+  for t in 1 2; do
+    run_cubepack "$n" "$t" "$s"
+    [ -n "$BEFORE" ] && DRIVER=$BEFORE CODE=before run_cubepack "$n" "$t" "$s"
+  done
   for np in 1 2; do run_liggghts "$n" "$np" "$s"; done
 done
+# cubepack only: the default job's 64-sphere cube and material at N = 2000, and N = 20 000 (5 x 2 copies of
+# the settled N = 2000 bed side by side in a 50L x 20L box).
+if [ $QUICK = 0 ] && [ -z "$ONLY_N" ]; then
+  for t in 1 2; do
+    run_cubepack 2000 "$t" 2000 4
+    [ -n "$BEFORE" ] && DRIVER=$BEFORE CODE=before run_cubepack 2000 "$t" 2000 4
+  done
+  for t in 1 2; do
+    run_cubepack 20000 "$t" 400 3 "5 2"
+    [ -n "$BEFORE" ] && DRIVER=$BEFORE CODE=before run_cubepack 20000 "$t" 400 3 "5 2"
+  done
+fi
 report
