@@ -12,6 +12,11 @@
 #include "cubepack/material.hpp"
 #include "cubepack/types.hpp"
 
+// Without AVX (the sanitizer build) GCC warns that passing these 32-byte vectors by value has another ABI
+// than with AVX; every function here is inline and internal to the engine, so no ABI is ever crossed.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace cubepack {
 
 using Lane4 = double __attribute__((vector_size(32)));
@@ -151,3 +156,5 @@ inline void evaluateContactLanes(ContactLanes& k, const PairParameters& p, doubl
 }
 
 }  // namespace cubepack
+
+#pragma GCC diagnostic pop
