@@ -3,132 +3,208 @@
 // depend on the thread count.
 #include <algorithm>
 
-#include "cubepack/contact_model.hpp"
+#include "contact_lanes.hpp"
 #include "simulation_state.hpp"
 
 namespace cubepack {
 
 namespace {
 
-void sphereSphereForces(Simulation::State& s, double& max_overlap) {
-  const long pairs = static_cast<long>(s.pairs.size());
-  const double dt = s.settings.time_step;
-  double largest = 0;
-#pragma omp parallel for num_threads(s.threads) schedule(static) reduction(max : largest) if (pairs >= kParallelItems)
-  for (long p = 0; p < pairs; ++p) {
-    const int i = s.pair_i[p], j = s.pairs.partner[p];
-    const double ri = s.s_radius[i], rj = s.s_radius[j];
-    const Vec3 d = s.periodicity.minimumImage(s.s_pos[j] - s.s_pos[i]);
-    const double dist2 = d.squaredNorm();
-    ContactOutput& out = s.pair_out[p];
-    if (dist2 >= (ri + rj) * (ri + rj)) {
-      s.pair_history[p].setZero();  // separated: the contact's history ends
-      out = ContactOutput{};
-      continue;
-    }
-    const int bi = s.s_body[i], bj = s.s_body[j];
-    const double dist = std::sqrt(dist2);
-    ContactKinematics k;
-    k.normal = d / dist;
-    k.overlap = ri + rj - dist;
-    k.R_bar = ri * rj / (ri + rj);
-    k.m_bar = 1.0 / (s.inv_mass[bi] + s.inv_mass[bj]);
-    const Vec3 point = s.s_pos[i] + (ri - 0.5 * k.overlap) * k.normal;
-    // Across a periodic boundary sphere j's image sits at s_pos[i] + d: its arm is taken from there.
-    const Vec3 arm_i = point - s.x[bi], arm_j = (s.s_pos[j] - s.x[bj]) + (point - s.s_pos[i] - d);
-    k.v_rel = s.v[bj] + s.w[bj].cross(arm_j) - s.v[bi] - s.w[bi].cross(arm_i);
-    k.w_rel = s.w[bi] - s.w[bj];
-    const ContactForce f = evaluateContact(k, s.particle_pair, dt, s.pair_history[p]);
-    out.force_i = f.force;
-    out.torque_i = arm_i.cross(f.force) + f.rolling_torque;
-    out.torque_j = -arm_j.cross(f.force) - f.rolling_torque;
-    out.overlap = k.overlap;
-    largest = std::max(largest, k.overlap);
-  }
-  max_overlap = std::max(max_overlap, largest);
-}
+// Touching contacts waiting for their law, in groups of four (contact_lanes.hpp): their kinematics, and what
+// the scatter needs besides the law's result. Filled lane by lane and evaluated when full, so that the lanes'
+// stores are long done when the law loads them as vectors.
+struct LaneBatch {
+  static constexpr int kGroups = 8, kSize = 4 * kGroups;
+  ContactLanes k[kGroups];
+  int count = 0;
+  long index[kSize];   ///< pair or wall contact
+  Vec3 arm_i[kSize], arm_j[kSize];
+  double overlap[kSize];
 
-void sphereWallForces(Simulation::State& s, double& max_overlap) {
-  const long contacts = static_cast<long>(s.wc_sphere.size());
-  if (contacts == 0) return;
-  const double dt = s.settings.time_step;
-  const std::size_t walls = s.walls.size();
-  // Kept in the state so the step allocates nothing.
-  std::vector<Vec3>& shift = s.wall_shift_now;
-  std::vector<Vec3>& wall_velocity = s.wall_velocity_now;
-  shift.resize(walls);
-  wall_velocity.resize(walls);
-  for (std::size_t k = 0; k < walls; ++k) {
-    shift[k] = s.wallDisplacement(int(k), s.time);
-    wall_velocity[k] = s.wallVelocity(int(k), s.time);
+  ContactLanes& lanes(int slot) { return k[slot >> 2]; }
+
+  // Evaluate the law on the waiting contacts and write each one's output and history. Never inlined: the one
+  // compiled copy serves every call, so the compiler's choice of fused multiply-adds is the same for every
+  // contact, whether its batch is flushed full or at the end of a thread's share.
+  __attribute__((noinline)) void flush(const PairParameters& law, double dt, std::vector<ContactOutput>& out, std::vector<Vec3>& history,
+             bool two_bodies) {
+    if (count == 0) return;
+    const int groups = (count + 3) / 4;
+    if (count % 4) k[groups - 1].pad(count % 4);
+    for (int g = 0; g < groups; ++g) {
+      ContactLanesOut f;
+      evaluateContactLanes(k[g], law, dt, f);
+      for (int l = 0; l < 4 && 4 * g + l < count; ++l) {
+        const int slot = 4 * g + l;
+        const Vec3 force(f.fx[l], f.fy[l], f.fz[l]), rolling(f.mx[l], f.my[l], f.mz[l]);
+        ContactOutput& o = out[index[slot]];
+        o.force_i = force;
+        o.torque_i = arm_i[slot].cross(force) + rolling;
+        if (two_bodies) o.torque_j = -arm_j[slot].cross(force) - rolling;
+        o.overlap = overlap[slot];
+        history[index[slot]] = Vec3(k[g].tx[l], k[g].ty[l], k[g].tz[l]);
+      }
+    }
+    count = 0;
   }
-  double largest = 0;
-#pragma omp parallel for num_threads(s.threads) schedule(static) reduction(max : largest) if (contacts >= kParallelItems)
-  for (long c = 0; c < contacts; ++c) {
-    const int i = s.wc_sphere[c], wall = s.wc_wall[c];
-    const double r = s.s_radius[i];
-    Vec3 normal;
-    const double overlap = s.walls[wall].overlap(shift[wall], s.s_pos[i], r, normal);
-    ContactOutput& out = s.wc_out[c];
-    if (overlap <= 0) {
-      s.wc_history[c].setZero();
-      out = ContactOutput{};
+};
+
+// Called by every member of the team with its share of the pairs; `largest` is the member's own.
+void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
+                        long begin, long end, double& largest) {
+  const double dt = m.settings.time_step;
+  LaneBatch batch;
+  for (long p = begin; p < end; ++p) {
+    const int i = pairs.first[p], j = pairs.list.partner[p];
+    const double ri = spheres.radius[i], rj = spheres.radius[j];
+    const Vec3 d = m.periodicity.minimumImage(spheres.pos[j] - spheres.pos[i]);
+    const double dist2 = d.squaredNorm();
+    if (dist2 >= (ri + rj) * (ri + rj)) {
+      // Apart: nothing is written, unless the pair just separated, whose history ends.
+      if (pairs.touching[p]) {
+        pairs.history[p].setZero();
+        pairs.touching[p] = 0;
+      }
       continue;
     }
-    const int b = s.s_body[i];
-    ContactKinematics k;
-    k.normal = normal;
-    k.overlap = overlap;
-    k.R_bar = r;
-    k.m_bar = 1.0 / s.inv_mass[b];
-    const Vec3 point = s.s_pos[i] + (r - 0.5 * overlap) * k.normal;
-    const Vec3 arm = point - s.x[b];
-    k.v_rel = wall_velocity[wall] - s.v[b] - s.w[b].cross(arm);
-    k.w_rel = s.w[b];
-    const ContactForce f = evaluateContact(k, s.wall_pair, dt, s.wc_history[c]);
-    out.force_i = f.force;
-    out.torque_i = arm.cross(f.force) + f.rolling_torque;
-    out.overlap = overlap;
+    pairs.touching[p] = 1;
+    const int bi = spheres.body[i], bj = spheres.body[j];
+    const double dist = std::sqrt(dist2);
+    const Vec3 normal = d / dist;
+    const double overlap = ri + rj - dist;
+    const Vec3 point = spheres.pos[i] + (ri - 0.5 * overlap) * normal;
+    // Across a periodic boundary sphere j's image sits at pos[i] + d: its arm is taken from there.
+    const int l = batch.count++;
+    const Vec3 arm_i = point - bodies.x[bi], arm_j = (spheres.pos[j] - bodies.x[bj]) + (point - spheres.pos[i] - d);
+    batch.lanes(l).set(l & 3, normal, overlap, ri * rj / (ri + rj), 1.0 / (bodies.inv_mass[bi] + bodies.inv_mass[bj]),
+                bodies.v[bj] + bodies.w[bj].cross(arm_j) - bodies.v[bi] - bodies.w[bi].cross(arm_i),
+                bodies.w[bi] - bodies.w[bj], pairs.history[p]);
+    batch.index[l] = p;
+    batch.arm_i[l] = arm_i;
+    batch.arm_j[l] = arm_j;
+    batch.overlap[l] = overlap;
+    if (batch.count == LaneBatch::kSize) batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
     largest = std::max(largest, overlap);
   }
-  max_overlap = std::max(max_overlap, largest);
+  batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
+}
+
+void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
+                      const Walls& walls, long begin, long end, double& largest) {
+  const double dt = m.settings.time_step;
+  LaneBatch batch;
+  for (long c = begin; c < end; ++c) {
+    const int i = contacts.sphere[c], wall = contacts.wall[c];
+    const double r = spheres.radius[i];
+    Vec3 normal;
+    const double overlap = walls.geometry[wall].overlap(walls.shift[wall], spheres.pos[i], r, normal);
+    if (overlap <= 0) {
+      if (contacts.touching[c]) {
+        contacts.history[c].setZero();
+        contacts.touching[c] = 0;
+      }
+      continue;
+    }
+    contacts.touching[c] = 1;
+    const int b = spheres.body[i];
+    const Vec3 point = spheres.pos[i] + (r - 0.5 * overlap) * normal;
+    const Vec3 arm = point - bodies.x[b];
+    const int l = batch.count++;
+    batch.lanes(l).set(l & 3, normal, overlap, r, 1.0 / bodies.inv_mass[b], walls.velocity[wall] - bodies.v[b] - bodies.w[b].cross(arm),
+                bodies.w[b], contacts.history[c]);
+    batch.index[l] = c;
+    batch.arm_i[l] = arm;
+    batch.overlap[l] = overlap;
+    if (batch.count == LaneBatch::kSize) batch.flush(m.wall_pair, dt, contacts.out, contacts.history, false);
+    largest = std::max(largest, overlap);
+  }
+  batch.flush(m.wall_pair, dt, contacts.out, contacts.history, false);
+}
+
+// Body b's force and torque: its touching contacts summed in incidence order (pairs by index, then walls).
+// Contacts not touching contribute nothing and are skipped, which leaves the sums bitwise as they were.
+inline void sumBody(const Model& m, Bodies& bodies, const PairContacts& pairs, const WallContacts& wall_contacts,
+                    int b) {
+  Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+  for (int e = bodies.incident_start[b]; e < bodies.incident_start[b + 1]; ++e) {
+    const int entry = bodies.incident[e];
+    if (entry < 0) {
+      if (!wall_contacts.touching[-1 - entry]) continue;
+      const ContactOutput& out = wall_contacts.out[-1 - entry];
+      force += out.force_i;
+      torque += out.torque_i;
+    } else {
+      if (!pairs.touching[entry >> 1]) continue;
+      const ContactOutput& out = pairs.out[entry >> 1];
+      if (entry & 1) {
+        force -= out.force_i;
+        torque += out.torque_j;
+      } else {
+        force += out.force_i;
+        torque += out.torque_i;
+      }
+    }
+  }
+  bodies.F_contact[b] = force;
+  bodies.F[b] = force + m.settings.gravity / bodies.inv_mass[b];
+  bodies.T[b] = torque;
+}
+
+// The first body of thread t's share of the gather: bodies split so that each thread sums about as many
+// contact entries (plus a fixed cost per body for the kick), not as many bodies. Which thread sums a body
+// never changes its result.
+int gatherSplit(const Bodies& bodies, int t, int threads) {
+  constexpr long kBodyCost = 8;  // a body's kick and check, in contact entries
+  const int n = bodies.count();
+  const std::vector<int>& start = bodies.incident_start;
+  const long total = start[n] + kBodyCost * n;
+  const long target = total * t / threads;
+  int lo = 0, hi = n;  // the first b with start[b] + kBodyCost b >= target
+  while (lo < hi) {
+    const int mid = (lo + hi) / 2;
+    if (start[mid] + kBodyCost * mid < target) lo = mid + 1; else hi = mid;
+  }
+  return lo;
 }
 
 }  // namespace
 
-void computeForces(Simulation::State& s) {
-  double max_overlap = s.stats.max_overlap;
-  sphereSphereForces(s, max_overlap);
-  sphereWallForces(s, max_overlap);
-  s.stats.max_overlap = max_overlap;
-
-  const int bodies = s.bodyCount();
-  const Vec3 g = s.settings.gravity;
-#pragma omp parallel for num_threads(s.threads) schedule(static) if (bodies >= kParallelBodies)
-  for (int b = 0; b < bodies; ++b) {
-    Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-    for (int e = s.incident_start[b]; e < s.incident_start[b + 1]; ++e) {
-      const int entry = s.incident[e];
-      if (entry < 0) {
-        const ContactOutput& out = s.wc_out[-1 - entry];
-        force += out.force_i;
-        torque += out.torque_i;
-      } else {
-        const ContactOutput& out = s.pair_out[entry >> 1];
-        if (entry & 1) {
-          force -= out.force_i;
-          torque += out.torque_j;
-        } else {
-          force += out.force_i;
-          torque += out.torque_i;
-        }
+int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
+                  WallContacts& wall_contacts, const Walls& walls, StepStats& stats, ThreadTeam* team,
+                  double kick_dt) {
+  const int n = bodies.count();
+  const long pair_count = static_cast<long>(pairs.size()), wall_count = static_cast<long>(wall_contacts.size());
+  const int members = membersFor(team, n >= kParallelBodies || pair_count >= kParallelItems);
+  struct alignas(64) Slot {
+    double largest = 0;
+    int bad = 0;
+  };
+  Slot slots[ThreadTeam::kMaxSize];
+  // One team for the whole stage: the contact laws of pairs and walls (no barrier between them), one barrier,
+  // then the per-body sums and kicks.
+  forEachMember(team, members, [&](int t, int nt) {
+    double largest = 0;
+    sphereSphereForces(m, bodies, spheres, pairs, shareBegin(pair_count, t, nt), shareBegin(pair_count, t + 1, nt), largest);
+    sphereWallForces(m, bodies, spheres, wall_contacts, walls, shareBegin(wall_count, t, nt),
+                     shareBegin(wall_count, t + 1, nt), largest);
+    if (nt > 1) team->barrier();
+    int bad = n;
+    for (int b = gatherSplit(bodies, t, nt), end = gatherSplit(bodies, t + 1, nt); b < end; ++b) {
+      sumBody(m, bodies, pairs, wall_contacts, b);
+      if (kick_dt > 0) {
+        kickBody(bodies, b, 0.5 * kick_dt);
+        if (bad == n && !finiteBody(bodies, b)) bad = b;
       }
     }
-    s.F_contact[b] = force;
-    s.F[b] = force + g / s.inv_mass[b];
-    s.T[b] = torque;
+    slots[t].largest = largest;
+    slots[t].bad = bad;
+  });
+  int bad = n;
+  for (int t = 0; t < members; ++t) {
+    stats.max_overlap = std::max(stats.max_overlap, slots[t].largest);
+    bad = std::min(bad, slots[t].bad);
   }
-  s.forces_current = true;
+  return bad < n ? bad : -1;
 }
 
 }  // namespace cubepack

@@ -3,23 +3,58 @@
 
 namespace cubepack {
 
+// The drive of a vibration job: where each wall is and how fast it moves at time t. Every stage that sees a
+// wall reads these; the state keeps them current whenever its time or the motion changes.
+void moveWalls(Walls& walls, double t) {
+  const int n = walls.count();
+  walls.shift.resize(n);
+  walls.velocity.resize(n);
+  for (int k = 0; k < n; ++k) {
+    walls.shift[k] = walls.displacementAt(k, t);
+    walls.velocity[k] = walls.velocityAt(k, t);
+  }
+}
+
+namespace {
+
+void rebuildIfNeeded(Simulation::State& s) {
+  // Where max_moved is only a bound that allows a rebuild, every sphere is placed and the exact displacement
+  // decides, so the lists are rebuilt at exactly the steps they would be with every sphere placed each step.
+  if (!s.spheres.moved_exact && (!s.list_current || listsNeedRebuild(s.spheres, s.walls, s.skin.length)))
+    updateSpheres(s.bodies, s.spheres, s.team.get());
+  if (s.list_current && !listsNeedRebuild(s.spheres, s.walls, s.skin.length)) return;
+  rebuildContactLists(s.model, s.skin, s.bodies, s.spheres, s.pairs, s.wall_contacts, s.walls, s.stats);
+  s.list_current = true;
+}
+
+// Forces at the current positions; with kick_dt > 0 followed, body by body, by the closing half kick.
+void forces(Simulation::State& s, double kick_dt = 0) {
+  const int bad = computeForces(s.model, s.bodies, s.spheres, s.pairs, s.wall_contacts, s.walls, s.stats, s.team.get(),
+                                kick_dt);
+  s.forces_current = true;
+  if (bad >= 0) reportNonFinite(s.bodies, bad, s.step);
+}
+
+}  // namespace
+
 void Simulation::step() {
   State& s = *s_;
-  const double dt = s.settings.time_step;
+  const double dt = s.model.settings.time_step;
+  if (!s.team && s.model.threads > 1) s.team = std::make_unique<ThreadTeam>(s.model.threads);
   if (!s.forces_current) evaluateForces();  // first step, or the state was changed from outside
-  kickDriftAndPlace(s, dt);  // v(t + dt/2), L(t + dt/2) from F(t), T(t); x(t + dt), q(t + dt); spheres follow
+  kickDriftAndPlace(s.bodies, s.spheres, dt, s.team.get());  // v(t + dt/2), L(t + dt/2) from F(t), T(t); x(t + dt), q(t + dt); spheres follow
   s.time += dt;
   ++s.step;
-  if (listsNeedRebuild(s)) rebuildContactLists(s);
-  computeForces(s);          // F(t + dt), T(t + dt)
-  kickAndCheck(s, dt);       // v(t + dt), L(t + dt); stop on a non-finite state
+  moveWalls(s.walls, s.time);  // the walls at t + dt
+  rebuildIfNeeded(s);
+  forces(s, dt);  // F(t + dt), T(t + dt); then kickAndCheck fused in: v(t + dt), L(t + dt), stop if not finite
 }
 
 void Simulation::evaluateForces() {
   State& s = *s_;
-  updateSpheres(s);
-  if (listsNeedRebuild(s)) rebuildContactLists(s);
-  computeForces(s);
+  updateSpheres(s.bodies, s.spheres, s.team.get());
+  rebuildIfNeeded(s);
+  forces(s);
 }
 
 void Simulation::run(long steps) {
