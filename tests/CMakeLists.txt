@@ -16,11 +16,11 @@ set(CUBEPACK_TEST_LINK_all cubepack_cli PkgConfig::HTTPLIB)
 set(CUBEPACK_TESTS_engine
   test_analysis_contact_types test_analysis_crystal test_analysis_random test_energy_balance test_free_rotation
   test_hertz_impact test_mass_properties test_neighbor_grid test_oblique_impact test_resting test_restitution
-  test_rolling_friction)
+  test_rolling_friction test_determinism test_contact_lanes)
 set(CUBEPACK_TESTS_io)  # none of its own: test_result_files checks summary.json too, the job layer's
 set(CUBEPACK_TESTS_render test_render_image test_render_vtu)
-set(CUBEPACK_TESTS_jobs test_job_config test_result_files)
-set(CUBEPACK_TESTS_cli test_cli test_packing_cli test_render_cli test_resume)
+set(CUBEPACK_TESTS_jobs test_job_config test_job_limits test_result_files)
+set(CUBEPACK_TESTS_cli test_cli test_packing_cli test_render_cli test_resume test_study)
 # Tests of these layers run the cubepack executable (CUBEPACK_BINARY): it is built before them.
 set(CUBEPACK_TEST_LAYERS_RUNNING_CUBEPACK server cli all)
 
