@@ -6,15 +6,20 @@ pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 find_package(Threads REQUIRED)
 add_library(cubepack_server
   src/api_routes.cpp
+  src/connection_registry.cpp
   src/content_type.cpp
+  src/file_download.cpp
   src/http_api.cpp
   src/job_id.cpp
   src/job_object_json.cpp
   src/job_queue.cpp
   src/job_record.cpp
   src/job_store.cpp
+  src/limited_http_server.cpp
   src/openapi_document.cpp
   src/progress_hub.cpp
+  src/progress_stream.cpp
+  src/request_guard.cpp
   src/progress_record_json.cpp
   src/run_server.cpp
   src/server_log.cpp

@@ -229,21 +229,21 @@ TEST(ServerHostile, AThousandBadRequestsEachGetA4xxWithAMessage) {
                         true});
   };
   for (const std::string& method : std::vector<std::string>{"BREW", "TRACE", "CONNECT", "G E T", "get", "PROPFIND"})
-    raw("method " + method, method + " /api/jobs HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    raw("method " + method, method + " /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
   raw("no version", "GET /api/health\r\nConnection: close\r\n\r\n");
-  raw("huge header", "GET /api/health HTTP/1.1\r\nHost: x\r\nX-Long: " + std::string(20000, 'a') + "\r\nConnection: close\r\n\r\n");
-  raw("huge URI", "GET /api/" + std::string(20000, 'a') + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
-  raw("negative length", "POST /api/jobs HTTP/1.1\r\nHost: x\r\nContent-Length: -5\r\nConnection: close\r\n\r\n{}");
-  raw("text length", "POST /api/jobs HTTP/1.1\r\nHost: x\r\nContent-Length: abc\r\nConnection: close\r\n\r\n{}");
-  raw("broken chunks", "POST /api/jobs HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\nConnection: close\r\n\r\nzz\r\n{}\r\n0\r\n\r\n");
-  raw("huge declared length", "POST /api/jobs HTTP/1.1\r\nHost: x\r\nContent-Length: 99999999999\r\nConnection: close\r\n\r\n{}");
+  raw("huge header", "GET /api/health HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Long: " + std::string(20000, 'a') + "\r\nConnection: close\r\n\r\n");
+  raw("huge URI", "GET /api/" + std::string(20000, 'a') + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+  raw("negative length", "POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: -5\r\nConnection: close\r\n\r\n{}");
+  raw("text length", "POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: abc\r\nConnection: close\r\n\r\n{}");
+  raw("broken chunks", "POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nTransfer-Encoding: chunked\r\nConnection: close\r\n\r\nzz\r\n{}\r\n0\r\n\r\n");
+  raw("huge declared length", "POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 99999999999\r\nConnection: close\r\n\r\n{}");
   requests.push_back({"50 MB body", [&] {
                         auto r = c.Post("/api/jobs", std::string(50 << 20, ' '), "application/json");
                         return r ? Reply{r->status, r->body} : Reply{};
                       }});
   requests.push_back({"slow client, header byte by byte", [port] {
                         RawConnection conn(port);
-                        const std::string request = "GET /api/jobs/not-a-job HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n";
+                        const std::string request = "GET /api/jobs/not-a-job HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
                         for (const char ch : request) {
                           if (!conn.send(std::string(1, ch))) return Reply{};
                           std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -254,16 +254,16 @@ TEST(ServerHostile, AThousandBadRequestsEachGetA4xxWithAMessage) {
   // Clients that hang up mid-request get no answer; they only must not harm the server.
   for (int i = 0; i < 20; ++i) {
     RawConnection conn(port);
-    conn.send("POST /api/jobs HTTP/1.1\r\nHost: x\r\nContent-Length: 100000\r\n\r\n{\"name\": \"half");
+    conn.send("POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 100000\r\n\r\n{\"name\": \"half");
   }
   for (int i = 0; i < 5; ++i) {
     RawConnection conn(port);
-    conn.send("POST /api/jobs HTTP/1.1\r\nHost: x\r\nContent-Length: 1000\r\n\r\n{\"na");
+    conn.send("POST /api/jobs HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 1000\r\n\r\n{\"na");
     conn.shutdownWrite();
   }
   for (int i = 0; i < 10; ++i) {
     RawConnection conn(port);
-    conn.send("GET /api/jobs/" + job_id + "/progress HTTP/1.1\r\nHost: x\r\n\r\n");  // a watcher that leaves
+    conn.send("GET /api/jobs/" + job_id + "/progress HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n");  // a watcher that leaves
   }
 
   ASSERT_GE(requests.size(), 1000u);

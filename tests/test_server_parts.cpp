@@ -2,6 +2,7 @@
 // the progress hub.
 #include <gtest/gtest.h>
 
+#include <regex>
 #include <set>
 #include <thread>
 
@@ -9,6 +10,7 @@
 #include "cubepack/server/content_type.hpp"
 #include "cubepack/server/job_id.hpp"
 #include "cubepack/server/job_store.hpp"
+#include "cubepack/server/openapi_document.hpp"
 #include "cubepack/server/progress_hub.hpp"
 #include "cubepack/jobs/result_files.hpp"
 #include "server_support.hpp"
@@ -65,6 +67,26 @@ TEST(ApiRoutes, MethodsOfAConcretePath) {
   EXPECT_TRUE(methodsFor("/api/jobs/abc/files").empty());
   EXPECT_TRUE(methodsFor("/api/jobs//progress").empty());
   EXPECT_TRUE(methodsFor("/api/jobs/a/b/c").empty());
+}
+
+TEST(ApiRoutes, TemplatesGiveTheRouterItsPatternsAndParameters) {
+  EXPECT_EQ(pathRegex("/api/openapi.json"), "/api/openapi\\.json");
+  EXPECT_EQ(pathRegex("/api/jobs/{id}/files/{name}"), "/api/jobs/([^/]+)/files/([^/]+)");
+  EXPECT_EQ(pathParameterNames("/api/jobs/{id}/files/{name}"), (std::vector<std::string>{"id", "name"}));
+  EXPECT_TRUE(pathParameterNames("/api/jobs").empty());
+  std::set<std::string> ids;
+  for (const auto& route : apiRoutes()) {
+    EXPECT_TRUE(ids.insert(route.operation_id).second) << route.operation_id;
+    EXPECT_TRUE(route.operation.contains("responses")) << route.operation_id;
+  }
+}
+
+TEST(OpenApi, FileNamePatternIsMadeFromTheServedNames) {
+  const std::regex pattern(cubepack::server::openapi::resultFileNameSchema()["pattern"].get<std::string>());
+  for (const auto& name : cubepack::result_file::servedNames()) EXPECT_TRUE(std::regex_match(name, pattern)) << name;
+  EXPECT_TRUE(std::regex_match(cubepack::result_file::snapshotName(42, "vtu"), pattern));
+  for (const char* bad : {"checkpoint.h5", "loose.h5", "jobs.db", "packing_42.vtu", "jobXjson", "packing_0042.png"})
+    EXPECT_FALSE(std::regex_match(std::string(bad), pattern)) << bad;
 }
 
 TEST(JobStore, KeepsJobsAcrossReopeningInSubmissionOrder) {

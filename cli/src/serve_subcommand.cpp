@@ -30,6 +30,20 @@ CLI::App* addServeSubcommand(CLI::App& app, server::ServeOptions& o) {
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30))
       ->capture_default_str();
   serve->add_option("--token", o.token, "Bearer token required on /api (but health); default $CUBEPACK_TOKEN");
+  serve->add_option("--allow-host", o.allow_hosts,
+                    "A name (or address) of this server that the Host header may give, besides loopback; repeatable")
+      ->take_all();
+  serve->add_option("--allow-origin", o.allow_origins,
+                    "An origin (e.g. http://localhost:8888) whose pages may use the API across origins; repeatable")
+      ->take_all();
+  serve->add_option("--max-connections", o.connections.max_connections,
+                    "Connections open at once; idle ones are closed first to make room")
+      ->check(CLI::Range(std::size_t{8}, std::size_t{900}))
+      ->capture_default_str();
+  serve->add_option("--max-client-connections", o.connections.max_per_client,
+                    "Connections open at once from one client address other than loopback")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{900}))
+      ->capture_default_str();
   serve->add_option("--web", o.web, "Folder of the status page (default: the source tree's web/)");
   return serve;
 }

@@ -1,8 +1,15 @@
 #include "cubepack/server/api_routes.hpp"
 
+#include "cubepack/server/openapi_document.hpp"
+
 namespace cubepack::server {
 
 namespace {
+
+using nlohmann::json;
+using openapi::errorResponse;
+using openapi::jsonResponse;
+using openapi::ref;
 
 /// True when `path` fits `pattern`, where each {name} stands for one non-empty segment without '/'.
 bool fits(std::string_view pattern, std::string_view path) {
@@ -24,20 +31,99 @@ bool fits(std::string_view pattern, std::string_view path) {
   return j == path.size();
 }
 
+json objectOf(const char* property, const json& schema) {
+  return {{"type", "object"}, {"properties", {{property, schema}}}};
+}
+
+std::vector<ApiRoute> makeRoutes() {
+  const json unauthorized = errorResponse("bearer token missing or wrong (when the server has one)");
+  const json not_found = errorResponse("no such job");
+  const json health = {{"type", "object"},
+                       {"properties",
+                        {{"status", {{"type", "string"}}},
+                         {"version", {{"type", "string"}}},
+                         {"queue_length", {{"type", "integer"}}},
+                         {"running", {{"type", "integer"}}},
+                         {"workers", {{"type", "integer"}}}}}};
+  return {
+      {"GET", "/api/health", "getHealth",
+       {{"summary", "liveness, version and queue length (no token needed)"},
+        {"security", json::array()},
+        {"responses", {{"200", jsonResponse("the server is up", health)}}}}},
+      {"GET", "/api/openapi.json", "getOpenApi",
+       {{"summary", "this document"},
+        {"responses", {{"200", {{"description", "the OpenAPI document"}}}, {"401", unauthorized}}}}},
+      {"GET", "/api/jobs", "listJobs",
+       {{"summary", "every job, newest first"},
+        {"responses",
+         {{"200", jsonResponse("the jobs", objectOf("jobs", {{"type", "array"}, {"items", ref("Job")}}))},
+          {"401", unauthorized}}}}},
+      {"POST", "/api/jobs", "submitJob",
+       {{"summary", "submit a vibrated-packing job (the job JSON `cubepack run` reads)"},
+        {"requestBody", {{"required", true}, {"content", {{"application/json", {{"schema", {{"type", "object"}}}}}}}}},
+        {"responses",
+         {{"201", jsonResponse("queued; Location names the job", ref("Job"))},
+          {"400", errorResponse("the job is invalid: the same fields and messages as cubepack validate")},
+          {"401", unauthorized},
+          {"413", errorResponse("the body is larger than the server's limit")},
+          {"503", errorResponse("the queue is full")}}}}},
+      {"GET", "/api/jobs/{id}", "getJob",
+       {{"summary", "a job: status, progress, summary when done, files"},
+        {"responses", {{"200", jsonResponse("the job", ref("Job"))}, {"401", unauthorized}, {"404", not_found}}}}},
+      {"DELETE", "/api/jobs/{id}", "cancelJob",
+       {{"summary", "cancel a queued job at once, a running one at its next progress record"},
+        {"responses",
+         {{"202", jsonResponse("cancelled or stopping", ref("Job"))},
+          {"401", unauthorized},
+          {"404", not_found},
+          {"409", errorResponse("the job has already finished")}}}}},
+      {"GET", "/api/jobs/{id}/progress", "streamProgress",
+       {{"summary", "every progress record from the first, then live until the job ends"},
+        {"parameters",
+         json::array({{{"name", "after"},
+                       {"in", "query"},
+                       {"required", false},
+                       {"schema", {{"type", "integer"}}},
+                       {"description", "resume after this seq (as the Last-Event-ID header)"}},
+                      {{"name", "Last-Event-ID"}, {"in", "header"}, {"required", false}, {"schema", {{"type", "integer"}}}}})},
+        {"responses",
+         {{"200",
+           {{"description",
+             "NDJSON (one record per line), or Server-Sent Events (event: progress, id: seq; then event: end with "
+             "the status) for Accept: text/event-stream"},
+            {"content",
+             {{"application/x-ndjson", {{"schema", ref("ProgressRecord")}}},
+              {"text/event-stream", {{"schema", {{"type", "string"}}}}}}}}},
+          {"400", errorResponse("after or Last-Event-ID is not an integer")},
+          {"401", unauthorized},
+          {"404", not_found}}}}},
+      {"GET", "/api/jobs/{id}/files/", "listFiles",
+       {{"summary", "the job's result files that exist"},
+        {"responses",
+         {{"200", jsonResponse("the files", objectOf("files", {{"type", "array"}, {"items", ref("File")}}))},
+          {"401", unauthorized},
+          {"404", not_found}}}}},
+      {"GET", "/api/jobs/{id}/files/{name}", "getFile",
+       {{"summary", "a result file; Range requests answered with 206"},
+        {"parameters",
+         json::array({{{"name", "inline"},
+                       {"in", "query"},
+                       {"required", false},
+                       {"schema", {{"type", "integer"}, {"enum", {1}}}},
+                       {"description", "1: no Content-Disposition attachment"}}})},
+        {"responses",
+         {{"200", {{"description", "the file"}}},
+          {"206", {{"description", "the requested byte range"}}},
+          {"401", unauthorized},
+          {"404", errorResponse("no such job, or no such file")},
+          {"416", errorResponse("the range is outside the file")}}}}},
+  };
+}
+
 }  // namespace
 
 const std::vector<ApiRoute>& apiRoutes() {
-  static const std::vector<ApiRoute> routes = {
-      {"GET", "/api/health"},
-      {"GET", "/api/openapi.json"},
-      {"GET", "/api/jobs"},
-      {"POST", "/api/jobs"},
-      {"GET", "/api/jobs/{id}"},
-      {"DELETE", "/api/jobs/{id}"},
-      {"GET", "/api/jobs/{id}/progress"},
-      {"GET", "/api/jobs/{id}/files/"},
-      {"GET", "/api/jobs/{id}/files/{name}"},
-  };
+  static const std::vector<ApiRoute> routes = makeRoutes();
   return routes;
 }
 
@@ -46,6 +132,41 @@ std::vector<std::string> methodsFor(std::string_view path) {
   for (const auto& route : apiRoutes())
     if (fits(route.path, path)) methods.push_back(route.method);
   return methods;
+}
+
+std::vector<std::string> pathParameterNames(std::string_view path_template) {
+  std::vector<std::string> names;
+  for (std::size_t open = path_template.find('{'); open != std::string_view::npos;
+       open = path_template.find('{', open + 1)) {
+    const auto close = path_template.find('}', open);
+    if (close == std::string_view::npos) break;
+    names.emplace_back(path_template.substr(open + 1, close - open - 1));
+  }
+  return names;
+}
+
+std::string pathRegex(std::string_view path_template) {
+  std::string out;
+  for (std::size_t i = 0; i < path_template.size(); ++i) {
+    const char c = path_template[i];
+    if (c == '{') {
+      const auto close = path_template.find('}', i);
+      if (close == std::string_view::npos) break;
+      out += "([^/]+)";
+      i = close;
+    } else {
+      if (std::string_view(".^$|()[]*+?\\").find(c) != std::string_view::npos) out += '\\';
+      out += c;
+    }
+  }
+  return out;
+}
+
+const std::string& PathParams::operator[](std::string_view name) const {
+  static const std::string none;
+  for (const auto& [key, value] : values_)
+    if (key == name) return value;
+  return none;
 }
 
 }  // namespace cubepack::server

@@ -2,19 +2,25 @@
 
 #include <httplib.h>
 
-#include <chrono>
+#include <algorithm>
 #include <fstream>
+#include <map>
 #include <memory>
+#include <stdexcept>
 
 #include "cubepack/jobs/job_config.hpp"
-#include "cubepack/server/api_routes.hpp"
+#include "cubepack/jobs/result_files.hpp"
+#include "cubepack/server/content_type.hpp"
+#include "cubepack/server/file_download.hpp"
 #include "cubepack/server/job_id.hpp"
 #include "cubepack/server/job_object_json.hpp"
 #include "cubepack/server/openapi_document.hpp"
 #include "cubepack/server/progress_record_json.hpp"
-#include "cubepack/jobs/result_files.hpp"
-#include "cubepack/server/content_type.hpp"
+#include "cubepack/server/progress_stream.hpp"
 #include "cubepack/server/utc_time.hpp"
+#include "cubepack/server/request_guard.hpp"
+#include "json_response.hpp"
+#include "limited_http_server.hpp"
 
 namespace cubepack::server {
 
@@ -24,31 +30,12 @@ using httplib::Request;
 using httplib::Response;
 using nlohmann::json;
 
-// Files up to this size are sent from memory; larger ones are streamed from disk.
-constexpr std::size_t kInMemoryFileLimit = 1 << 20;
-// How long a progress stream waits for a record before it looks whether its watcher is still there.
-constexpr auto kStreamPoll = std::chrono::milliseconds(1000);
-// Longest silence on an SSE stream before a comment line is sent.
-constexpr auto kHeartbeat = std::chrono::seconds(15);
-// Threads serving connections: each open progress stream holds one.
-constexpr std::size_t kConnectionThreads = 64;
-
-void sendJson(Response& res, int status, const json& body) {
-  res.status = status;
-  res.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace) + "\n", kJsonType);
-}
-
-void sendError(Response& res, int status, const std::string& message, const std::string& field = "") {
-  json body = {{"error", message}};
-  if (!field.empty()) body["field"] = field;
-  sendJson(res, status, body);
-}
-
 std::string reasonFor(int status) {
   switch (status) {
     case 400: return "bad request";
     case 401: return "a bearer token is required: Authorization: Bearer <token>";
     case 404: return "not found";
+    case 403: return "forbidden";
     case 405: return "method not allowed";
     case 408: return "the request took too long";
     case 413: return "the request body is too large";
@@ -68,64 +55,113 @@ bool sameSecret(const std::string& a, const std::string& b) {
   return diff == 0;
 }
 
-bool readWholeFile(const std::filesystem::path& path, std::string& out) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  out.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return !in.bad();
-}
-
 void sendStaticFile(Response& res, const std::filesystem::path& path) {
   std::error_code ec;
   std::string body;
-  if (!std::filesystem::is_regular_file(path, ec) || !readWholeFile(path, body))
-    return sendError(res, 404, "no such file");
+  std::ifstream in;
+  if (std::filesystem::is_regular_file(path, ec)) in.open(path, std::ios::binary);
+  if (!in.is_open() || !in) return sendError(res, 404, "no such file");
+  body.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  if (in.bad()) return sendError(res, 404, "no such file");
   res.status = 200;
   res.set_content(body, contentType(path.filename().string()));
-}
-
-/// A non-negative integer from a header or parameter, or nullopt when it is not one.
-std::optional<long> parseCount(const std::string& text) {
-  if (text.empty() || text.size() > 18) return std::nullopt;
-  long value = 0;
-  for (const char c : text) {
-    if (c < '0' || c > '9') return std::nullopt;
-    value = value * 10 + (c - '0');
-  }
-  return value;
-}
-
-/// One progress record in the stream's framing.
-std::string frame(const std::string& record, long seq, bool sse) {
-  if (!sse) return record + "\n";
-  return "id: " + std::to_string(seq) + "\nevent: progress\ndata: " + record + "\n\n";
-}
-
-std::string endFrame(const std::string& status) {
-  return "event: end\ndata: " + json{{"status", status}}.dump() + "\n\n";
 }
 
 }  // namespace
 
 void HttpApi::install(httplib::Server& server) {
-  server.new_task_queue = [] { return new httplib::ThreadPool(kConnectionThreads); };
   server.set_payload_max_length(settings_.limits.max_body_bytes);
   server.set_read_timeout(5, 0);
   server.set_write_timeout(5, 0);
+  server.set_keep_alive_max_count(100);
+  installGuards(server);
 
-  server.set_pre_routing_handler([this](const Request& req, Response& res) {
+  for (const ApiRoute& route : apiRoutes()) {
+    const auto found = handlers().find(route.operation_id);
+    if (found == handlers().end())
+      throw std::logic_error("the route " + route.method + " " + route.path + " (" + route.operation_id +
+                             ") has no handler");
+    const Handler handler = found->second;
+    const auto names = pathParameterNames(route.path);
+    httplib::Server::Handler call = [this, handler, names](const Request& req, Response& res) {
+      PathParams params;
+      for (std::size_t i = 0; i < names.size() && i + 1 < req.matches.size(); ++i)
+        params.add(names[i], req.matches[i + 1]);
+      (this->*handler)(req, res, params);
+    };
+    const std::string pattern = pathRegex(route.path);
+    if (route.method == "GET") server.Get(pattern, call);
+    else if (route.method == "POST") server.Post(pattern, call);
+    else if (route.method == "DELETE") server.Delete(pattern, call);
+    else if (route.method == "PUT") server.Put(pattern, call);
+    else throw std::logic_error("the route table has a method the router does not know: " + route.method);
+  }
+  installPage(server);
+}
+
+void HttpApi::installGuards(httplib::Server& server) {
+  auto guard = std::make_shared<RequestGuard>(settings_.allowed_hosts, settings_.allowed_origins);
+  server.set_pre_routing_handler([this, guard](const Request& req, Response& res) {
+    // A refusal comes before the body is read: the connection closes after it, so that the unread body is
+    // not taken for the next request.
+    auto refuse = [&](const Refusal& refusal) {
+      if (req.has_header("Content-Length") || req.has_header("Transfer-Encoding")) {
+        LimitedHttpServer::closeAfterResponse();
+        res.set_header("Connection", "close");
+      }
+      sendError(res, refusal.status, refusal.message, refusal.field);
+      log_.write("refused", {{"method", req.method}, {"path", req.path.substr(0, 200)}, {"status", refusal.status},
+                             {"field", refusal.field}, {"remote", req.remote_addr}});
+      return httplib::Server::HandlerResponse::Handled;
+    };
+    if (auto refusal = guard->checkHost(req.get_header_value("Host"))) return refuse(*refusal);
+    const std::string origin = req.get_header_value("Origin");
+    if (req.method == "OPTIONS" && !origin.empty()) {
+      // A CORS preflight: answered for the origins the server was told to allow, refused for any other.
+      if (!guard->allowsOrigin(origin))
+        return refuse({403,
+                       "cross-origin requests are refused: Origin " + origin.substr(0, 100) +
+                           " is not allowed (start the server with --allow-origin " + origin.substr(0, 100) +
+                           " to allow its page)",
+                       "Origin"});
+      res.status = 204;
+      res.set_header("Access-Control-Allow-Origin", origin);
+      res.set_header("Access-Control-Allow-Methods", "GET, POST, DELETE");
+      res.set_header("Access-Control-Allow-Headers", "Authorization, Content-Type, Last-Event-ID");
+      res.set_header("Access-Control-Max-Age", "600");
+      res.set_header("Vary", "Origin");
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    const bool changes_state =
+        req.method == "POST" || req.method == "PUT" || req.method == "PATCH" || req.method == "DELETE";
+    if (changes_state)
+      if (auto refusal = guard->checkOrigin(origin, req.get_header_value("Host"))) return refuse(*refusal);
+
     // The API is /api and what lies under /api/; a page file such as /api_client.js is not.
     const bool api = req.path == "/api" || req.path.rfind("/api/", 0) == 0;
-    if (!settings_.token || !api || req.path == "/api/health")
-      return httplib::Server::HandlerResponse::Unhandled;
-    const std::string header = req.get_header_value("Authorization");
-    constexpr std::string_view kBearer = "Bearer ";
-    if (header.size() > kBearer.size() && header.compare(0, kBearer.size(), kBearer) == 0 &&
-        sameSecret(header.substr(kBearer.size()), *settings_.token))
-      return httplib::Server::HandlerResponse::Unhandled;
-    res.set_header("WWW-Authenticate", "Bearer");
-    sendError(res, 401, reasonFor(401));
-    return httplib::Server::HandlerResponse::Handled;
+    if (settings_.token && api && req.path != "/api/health") {
+      const std::string header = req.get_header_value("Authorization");
+      constexpr std::string_view kBearer = "Bearer ";
+      if (!(header.size() > kBearer.size() && header.compare(0, kBearer.size(), kBearer) == 0 &&
+            sameSecret(header.substr(kBearer.size()), *settings_.token))) {
+        res.set_header("WWW-Authenticate", "Bearer");
+        return refuse({401, reasonFor(401), "Authorization"});
+      }
+    }
+    const bool has_body = req.has_header("Transfer-Encoding") ||
+                          (req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0");
+    if (api && changes_state && has_body)
+      if (auto refusal = guard->checkContentType(req.get_header_value("Content-Type"))) return refuse(*refusal);
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+
+  // Pages of the allowed origins may read the answers.
+  server.set_post_routing_handler([guard](const Request& req, Response& res) {
+    const std::string origin = req.get_header_value("Origin");
+    if (!origin.empty() && guard->allowsOrigin(origin)) {
+      res.set_header("Access-Control-Allow-Origin", origin);
+      res.set_header("Vary", "Origin");
+    }
   });
 
   // Every error gets a JSON body; a known path asked with another method is a 405 that lists the right ones.
@@ -176,178 +212,9 @@ void HttpApi::install(httplib::Server& server) {
                            {"bytes", res.body.size()},
                            {"remote", req.remote_addr}});
   });
+}
 
-  server.Get("/api/health", [this](const Request&, Response& res) {
-    sendJson(res, 200, {{"status", "ok"},
-                        {"version", std::string(cubepackVersion())},
-                        {"queue_length", queue_.queued()},
-                        {"running", queue_.running()},
-                        {"workers", queue_.workers()}});
-  });
-
-  server.Get("/api/openapi.json", [](const Request&, Response& res) { sendJson(res, 200, openApiDocument()); });
-
-  server.Get("/api/jobs", [this](const Request&, Response& res) {
-    json jobs = json::array();
-    for (const JobRecord& job : store_.all())
-      jobs.push_back(jobObjectJson(job, settings_.jobs_dir / job.id, queue_.liveProgress(job.id)));
-    sendJson(res, 200, {{"jobs", jobs}});
-  });
-
-  server.Post("/api/jobs", [this](const Request& req, Response& res) {
-    const Submission submission = checkSubmission(req.body, settings_.limits);
-    if (!submission.ok()) {
-      json errors = json::array();
-      for (const auto& e : submission.errors) errors.push_back({{"field", e.field}, {"error", e.message}});
-      return sendJson(res, 400, {{"error", submission.errors.front().message},
-                                 {"field", submission.errors.front().field},
-                                 {"errors", errors}});
-    }
-    JobRecord job;
-    job.id = newJobId();
-    job.name = submission.config.name;
-    job.job_json = submission.document.dump();
-    job.created_at = utcNow();
-    if (queue_.submit(job) == JobQueue::SubmitResult::QueueFull)
-      return sendError(res, 503, "the queue is full (" + std::to_string(queue_.queued()) +
-                                     " jobs waiting; --max-queued); try again later");
-    const auto stored = store_.find(job.id);
-    res.set_header("Location", "/api/jobs/" + job.id);
-    sendJson(res, 201, jobObjectJson(stored ? *stored : job, settings_.jobs_dir / job.id));
-  });
-
-  // The job of the request's first path parameter, or a 404 already sent.
-  auto findJob = [this](const Request& req, Response& res) -> std::optional<JobRecord> {
-    const std::string id = req.matches[1];
-    std::optional<JobRecord> job;
-    if (isJobId(id)) job = store_.find(id);
-    if (!job) sendError(res, 404, "no job " + id.substr(0, 64), "id");
-    return job;
-  };
-
-  server.Get(R"(/api/jobs/([^/]+))", [this, findJob](const Request& req, Response& res) {
-    if (const auto job = findJob(req, res))
-      sendJson(res, 200, jobObjectJson(*job, settings_.jobs_dir / job->id, queue_.liveProgress(job->id)));
-  });
-
-  server.Delete(R"(/api/jobs/([^/]+))", [this, findJob](const Request& req, Response& res) {
-    const auto job = findJob(req, res);
-    if (!job) return;
-    switch (queue_.cancel(job->id)) {
-      case JobQueue::CancelResult::Unknown: return sendError(res, 404, "no job " + job->id, "id");
-      case JobQueue::CancelResult::Finished:
-        return sendError(res, 409, "the job has already finished (" + std::string(statusName(job->status)) + ")");
-      case JobQueue::CancelResult::Cancelled:
-      case JobQueue::CancelResult::Stopping: break;
-    }
-    const auto now = store_.find(job->id);
-    sendJson(res, 202, jobObjectJson(now ? *now : *job, settings_.jobs_dir / job->id, queue_.liveProgress(job->id)));
-  });
-
-  server.Get(R"(/api/jobs/([^/]+)/progress)", [this, findJob](const Request& req, Response& res) {
-    const auto job = findJob(req, res);
-    if (!job) return;
-    const bool sse = req.get_header_value("Accept").find("text/event-stream") != std::string::npos;
-    // Resume after a record: the SSE reconnect header, or ?after=n for clients that cannot set headers.
-    long next = 0;
-    std::optional<std::pair<std::string, std::string>> after;
-    if (req.has_header("Last-Event-ID")) after = {"Last-Event-ID", req.get_header_value("Last-Event-ID")};
-    else if (req.has_param("after")) after = {"after", req.get_param_value("after")};
-    if (after) {
-      const auto seq = parseCount(after->second);
-      if (!seq) return sendError(res, 400, after->first + " must be a record number (an integer >= 0)", after->first);
-      next = *seq + 1;
-    }
-    const std::string type = sse ? "text/event-stream" : "application/x-ndjson";
-    res.set_header("Cache-Control", "no-cache");
-    res.set_header("X-Accel-Buffering", "no");
-
-    if (auto channel = hub_.find(job->id)) {
-      struct Watch {
-        std::shared_ptr<ProgressChannel> channel;
-        long next;
-        std::chrono::steady_clock::time_point last_write;
-      };
-      auto watch = std::make_shared<Watch>(Watch{std::move(channel), next, std::chrono::steady_clock::now()});
-      res.status = 200;
-      res.set_chunked_content_provider(type, [watch, sse](std::size_t, httplib::DataSink& sink) {
-        const auto batch = watch->channel->waitFrom(static_cast<std::size_t>(watch->next), kStreamPoll);
-        const auto now = std::chrono::steady_clock::now();
-        std::string out;
-        for (const auto& record : batch.records) out += frame(record, watch->next++, sse);
-        if (batch.closed) {
-          if (sse && batch.end_status) out += endFrame(*batch.end_status);
-          if (!out.empty() && !sink.write(out.data(), out.size())) return false;
-          sink.done();
-          return true;
-        }
-        if (!out.empty()) {
-          watch->last_write = now;
-          return sink.write(out.data(), out.size());
-        }
-        // Nothing new. An SSE comment now and then finds a watcher that has gone (the write fails) while a
-        // job waits in the queue, and keeps proxies from timing the stream out; NDJSON has no comments.
-        if (sse && now - watch->last_write >= kHeartbeat) {
-          watch->last_write = now;
-          static constexpr char kComment[] = ": waiting\n\n";
-          return sink.write(kComment, sizeof kComment - 1);
-        }
-        return sink.is_writable();
-      });
-      return;
-    }
-    // The job has ended (or never ran): its records are all in series.csv.
-    const auto records = seriesRecordsJson(settings_.jobs_dir / job->id / result_file::kSeries);
-    std::string body;
-    for (long seq = next; seq < static_cast<long>(records.size()); ++seq) body += frame(records[seq].dump(), seq, sse);
-    const auto now = store_.find(job->id);
-    if (sse && now && isFinished(now->status)) body += endFrame(statusName(now->status));
-    res.status = 200;
-    res.set_content(body, type);
-  });
-
-  server.Get(R"(/api/jobs/([^/]+)/files/)", [this, findJob](const Request& req, Response& res) {
-    if (const auto job = findJob(req, res))
-      sendJson(res, 200, {{"files", jobFilesJson(job->id, settings_.jobs_dir / job->id)}});
-  });
-
-  server.Get(R"(/api/jobs/([^/]+)/files/([^/]+))", [this, findJob](const Request& req, Response& res) {
-    const auto job = findJob(req, res);
-    if (!job) return;
-    const std::string name = req.matches[2];
-    if (!result_file::isServed(name)) return sendError(res, 404, "no result file is named " + name.substr(0, 64), "name");
-    const std::string type = contentType(name);
-    const auto path = settings_.jobs_dir / job->id / name;
-    std::error_code ec;
-    const auto size = std::filesystem::is_regular_file(path, ec) ? std::filesystem::file_size(path, ec) : 0;
-    if (ec || !std::filesystem::is_regular_file(path, ec))
-      return sendError(res, 404, "the job has no " + name + " (yet)", "name");
-    if (req.get_param_value("inline") != "1")
-      res.set_header("Content-Disposition", "attachment; filename=\"" + name + "\"");
-    res.set_header("Accept-Ranges", "bytes");
-    // The status stays unset: httplib makes it 206 for a Range request and cuts the body to the range.
-    if (size <= kInMemoryFileLimit) {
-      std::string body;
-      if (!readWholeFile(path, body)) return sendError(res, 404, "the job has no " + name + " (yet)", "name");
-      res.set_content(body, type);
-      return;
-    }
-    auto file = std::make_shared<std::ifstream>(path, std::ios::binary);
-    res.set_content_provider(size, type, [file](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
-      char buffer[64 * 1024];
-      file->clear();
-      file->seekg(static_cast<std::streamoff>(offset));
-      while (length > 0) {
-        const std::size_t chunk = std::min(length, sizeof buffer);
-        file->read(buffer, static_cast<std::streamsize>(chunk));
-        const auto got = static_cast<std::size_t>(file->gcount());
-        if (got == 0 || !sink.write(buffer, got)) return false;
-        length -= got;
-      }
-      return true;
-    });
-  });
-
+void HttpApi::installPage(httplib::Server& server) {
   // The static page: index.html, plain files directly in the web folder, and uPlot's dist files.
   server.Get("/", [this](const Request&, Response& res) { sendStaticFile(res, settings_.web_dir / "index.html"); });
   server.Get(R"(/([A-Za-z0-9_][A-Za-z0-9._-]*))", [this](const Request& req, Response& res) {
@@ -356,6 +223,113 @@ void HttpApi::install(httplib::Server& server) {
   server.Get(R"(/vendor/([A-Za-z0-9_][A-Za-z0-9._-]*))", [this](const Request& req, Response& res) {
     sendStaticFile(res, settings_.web_dir / "node_modules" / "uplot" / "dist" / std::string(req.matches[1]));
   });
+}
+
+std::optional<JobRecord> HttpApi::findJob(const PathParams& params, Response& res) {
+  const std::string& id = params["id"];
+  std::optional<JobRecord> job;
+  if (isJobId(id)) job = store_.find(id);
+  if (!job) sendError(res, 404, "no job " + id.substr(0, 64), "id");
+  return job;
+}
+
+void HttpApi::getHealth(const Request&, Response& res, const PathParams&) {
+  sendJson(res, 200, {{"status", "ok"},
+                      {"version", std::string(cubepackVersion())},
+                      {"queue_length", queue_.queued()},
+                      {"running", queue_.running()},
+                      {"workers", queue_.workers()},
+                      {"connections", settings_.connections ? settings_.connections->open() : 0}});
+}
+
+void HttpApi::getOpenApi(const Request&, Response& res, const PathParams&) { sendJson(res, 200, openApiDocument()); }
+
+void HttpApi::listJobs(const Request&, Response& res, const PathParams&) {
+  json jobs = json::array();
+  for (const JobRecord& job : store_.all())
+    jobs.push_back(jobObjectJson(job, settings_.jobs_dir / job.id, queue_.liveProgress(job.id)));
+  sendJson(res, 200, {{"jobs", jobs}});
+}
+
+void HttpApi::submitJob(const Request& req, Response& res, const PathParams&) {
+  const Submission submission = checkSubmission(req.body, settings_.limits);
+  if (!submission.ok()) {
+    json errors = json::array();
+    for (const auto& e : submission.errors) errors.push_back({{"field", e.field}, {"error", e.message}});
+    return sendJson(res, 400, {{"error", submission.errors.front().message},
+                               {"field", submission.errors.front().field},
+                               {"errors", errors}});
+  }
+  JobRecord job;
+  job.id = newJobId();
+  job.name = submission.config.name;
+  job.job_json = submission.document.dump();
+  job.created_at = utcNow();
+  if (queue_.submit(job) == JobQueue::SubmitResult::QueueFull)
+    return sendError(res, 503, "the queue is full (" + std::to_string(queue_.queued()) +
+                                   " jobs waiting; --max-queued); try again later");
+  const auto stored = store_.find(job.id);
+  res.set_header("Location", "/api/jobs/" + job.id);
+  sendJson(res, 201, jobObjectJson(stored ? *stored : job, settings_.jobs_dir / job.id));
+}
+
+void HttpApi::getJob(const Request&, Response& res, const PathParams& params) {
+  if (const auto job = findJob(params, res))
+    sendJson(res, 200, jobObjectJson(*job, settings_.jobs_dir / job->id, queue_.liveProgress(job->id)));
+}
+
+void HttpApi::cancelJob(const Request&, Response& res, const PathParams& params) {
+  const auto job = findJob(params, res);
+  if (!job) return;
+  switch (queue_.cancel(job->id)) {
+    case JobQueue::CancelResult::Unknown: return sendError(res, 404, "no job " + job->id, "id");
+    case JobQueue::CancelResult::Finished:
+      return sendError(res, 409, "the job has already finished (" + std::string(statusName(job->status)) + ")");
+    case JobQueue::CancelResult::Cancelled:
+    case JobQueue::CancelResult::Stopping: break;
+  }
+  const auto now = store_.find(job->id);
+  sendJson(res, 202, jobObjectJson(now ? *now : *job, settings_.jobs_dir / job->id, queue_.liveProgress(job->id)));
+}
+
+void HttpApi::streamProgress(const Request& req, Response& res, const PathParams& params) {
+  const auto job = findJob(params, res);
+  if (!job) return;
+  std::string bad;
+  const auto request = parseProgressRequest(req, bad);
+  if (!request) return sendError(res, 400, bad + " must be a record number (an integer >= 0)", bad);
+  if (auto channel = hub_.find(job->id)) return streamLiveProgress(res, std::move(channel), *request);
+  // The job has ended (or never ran): its records are all in series.csv.
+  const auto records = seriesRecordsJson(settings_.jobs_dir / job->id / result_file::kSeries);
+  const auto now = store_.find(job->id);
+  std::optional<std::string> end;
+  if (now && isFinished(now->status)) end = statusName(now->status);
+  sendRecordedProgress(res, records, *request, end);
+}
+
+void HttpApi::listFiles(const Request&, Response& res, const PathParams& params) {
+  if (const auto job = findJob(params, res))
+    sendJson(res, 200, {{"files", jobFilesJson(job->id, settings_.jobs_dir / job->id)}});
+}
+
+void HttpApi::getFile(const Request& req, Response& res, const PathParams& params) {
+  const auto job = findJob(params, res);
+  if (!job) return;
+  const std::string& name = params["name"];
+  if (!result_file::isServed(name)) return sendError(res, 404, "no result file is named " + name.substr(0, 64), "name");
+  if (!sendFileDownload(req, res, settings_.jobs_dir / job->id / name, name))
+    sendError(res, 404, "the job has no " + name + " (yet)", "name");
+}
+
+const std::map<std::string, HttpApi::Handler, std::less<>>& HttpApi::handlers() {
+  static const std::map<std::string, HttpApi::Handler, std::less<>> table = {
+      {"getHealth", &HttpApi::getHealth},   {"getOpenApi", &HttpApi::getOpenApi},
+      {"listJobs", &HttpApi::listJobs},     {"submitJob", &HttpApi::submitJob},
+      {"getJob", &HttpApi::getJob},         {"cancelJob", &HttpApi::cancelJob},
+      {"streamProgress", &HttpApi::streamProgress}, {"listFiles", &HttpApi::listFiles},
+      {"getFile", &HttpApi::getFile},
+  };
+  return table;
 }
 
 }  // namespace cubepack::server

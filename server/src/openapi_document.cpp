@@ -1,24 +1,19 @@
 #include "cubepack/server/openapi_document.hpp"
 
+#include <cctype>
+#include <string_view>
+
 #include "cubepack/jobs/job_config.hpp"
+#include "cubepack/jobs/result_files.hpp"
+#include "cubepack/server/api_routes.hpp"
 
 namespace cubepack::server {
 
-namespace {
-
 using nlohmann::json;
 
-json ref(const char* name) { return {{"$ref", std::string("#/components/schemas/") + name}}; }
+namespace {
 
-json jsonResponse(const char* description, const json& schema) {
-  return {{"description", description}, {"content", {{"application/json", {{"schema", schema}}}}}};
-}
-
-json errorResponse(const char* description) { return jsonResponse(description, ref("Error")); }
-
-json idParameter() {
-  return {{"name", "id"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}, {"format", "uuid"}}}};
-}
+using openapi::ref;
 
 json schemas() {
   const json nullableNumber = {{"type", "number"}, {"nullable", true}};
@@ -76,86 +71,69 @@ json schemas() {
   };
 }
 
+json idParameter() {
+  return {{"name", "id"}, {"in", "path"}, {"required", true}, {"schema", {{"type", "string"}, {"format", "uuid"}}}};
+}
+
+/// The OpenAPI description of a path parameter of the route table.
+json pathParameter(const std::string& name) {
+  if (name == "id") return idParameter();
+  json schema = name == "name" ? openapi::resultFileNameSchema() : json{{"type", "string"}};
+  return {{"name", name}, {"in", "path"}, {"required", true}, {"schema", schema}};
+}
+
+std::string escapedForPattern(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (std::string_view(".^$|()[]{}*+?\\").find(c) != std::string_view::npos) out += '\\';
+    out += c;
+  }
+  return out;
+}
+
 }  // namespace
 
+namespace openapi {
+
+json ref(const char* name) { return {{"$ref", std::string("#/components/schemas/") + name}}; }
+
+json jsonResponse(const char* description, const json& schema) {
+  return {{"description", description}, {"content", {{"application/json", {{"schema", schema}}}}}};
+}
+
+json errorResponse(const char* description) { return jsonResponse(description, ref("Error")); }
+
+json resultFileNameSchema() {
+  std::string pattern = "^(";
+  for (const auto& name : result_file::servedNames()) {
+    pattern += escapedForPattern(name);
+    pattern += '|';
+  }
+  // The snapshots: packing_NNNN.vtu, the digits of the index as a character class.
+  std::string snapshot = escapedForPattern(result_file::snapshotName(0, "vtu"));
+  snapshot.replace(snapshot.find("0000"), 4, "[0-9]{4}");
+  pattern += snapshot;
+  pattern += ")$";
+  return {{"type", "string"}, {"pattern", pattern}};
+}
+
+}  // namespace openapi
+
 json openApiDocument() {
-  const json unauthorized = errorResponse("bearer token missing or wrong (when the server has one)");
-  const json not_found = errorResponse("no such job");
-  json paths;
-  paths["/api/health"]["get"] = {
-      {"summary", "liveness, version and queue length (no token needed)"},
-      {"security", json::array()},
-      {"responses",
-       {{"200", jsonResponse("the server is up",
-                             {{"type", "object"},
-                              {"properties", {{"status", {{"type", "string"}}}, {"version", {{"type", "string"}}},
-                                              {"queue_length", {{"type", "integer"}}}, {"running", {{"type", "integer"}}},
-                                              {"workers", {{"type", "integer"}}}}}})}}}};
-  paths["/api/openapi.json"]["get"] = {{"summary", "this document"},
-                                       {"responses", {{"200", {{"description", "the OpenAPI document"}}},
-                                                      {"401", unauthorized}}}};
-  paths["/api/jobs"]["get"] = {
-      {"summary", "every job, newest first"},
-      {"responses", {{"200", jsonResponse("the jobs", {{"type", "object"},
-                                                       {"properties", {{"jobs", {{"type", "array"}, {"items", ref("Job")}}}}}})},
-                     {"401", unauthorized}}}};
-  paths["/api/jobs"]["post"] = {
-      {"summary", "submit a vibrated-packing job (the job JSON `cubepack run` reads)"},
-      {"requestBody", {{"required", true}, {"content", {{"application/json", {{"schema", {{"type", "object"}}}}}}}}},
-      {"responses",
-       {{"201", jsonResponse("queued; Location names the job", ref("Job"))},
-        {"400", errorResponse("the job is invalid: the same fields and messages as cubepack validate")},
-        {"401", unauthorized},
-        {"413", errorResponse("the body is larger than the server's limit")},
-        {"503", errorResponse("the queue is full")}}}};
-  paths["/api/jobs/{id}"]["parameters"] = json::array({idParameter()});
-  paths["/api/jobs/{id}"]["get"] = {
-      {"summary", "a job: status, progress, summary when done, files"},
-      {"responses", {{"200", jsonResponse("the job", ref("Job"))}, {"401", unauthorized}, {"404", not_found}}}};
-  paths["/api/jobs/{id}"]["delete"] = {
-      {"summary", "cancel a queued job at once, a running one at its next progress record"},
-      {"responses", {{"202", jsonResponse("cancelled or stopping", ref("Job"))},
-                     {"401", unauthorized},
-                     {"404", not_found},
-                     {"409", errorResponse("the job has already finished")}}}};
-  paths["/api/jobs/{id}/progress"]["parameters"] = json::array(
-      {idParameter(),
-       {{"name", "after"}, {"in", "query"}, {"required", false}, {"schema", {{"type", "integer"}}},
-        {"description", "resume after this seq (as the Last-Event-ID header)"}},
-       {{"name", "Last-Event-ID"}, {"in", "header"}, {"required", false}, {"schema", {{"type", "integer"}}}}});
-  paths["/api/jobs/{id}/progress"]["get"] = {
-      {"summary", "every progress record from the first, then live until the job ends"},
-      {"responses",
-       {{"200", {{"description", "NDJSON (one record per line), or Server-Sent Events (event: progress, id: seq; "
-                                 "then event: end with the status) for Accept: text/event-stream"},
-                 {"content", {{"application/x-ndjson", {{"schema", ref("ProgressRecord")}}},
-                              {"text/event-stream", {{"schema", {{"type", "string"}}}}}}}}},
-        {"400", errorResponse("after or Last-Event-ID is not an integer")},
-        {"401", unauthorized},
-        {"404", not_found}}}};
-  paths["/api/jobs/{id}/files/"]["parameters"] = json::array({idParameter()});
-  paths["/api/jobs/{id}/files/"]["get"] = {
-      {"summary", "the job's result files that exist"},
-      {"responses", {{"200", jsonResponse("the files", {{"type", "object"},
-                                                        {"properties", {{"files", {{"type", "array"}, {"items", ref("File")}}}}}})},
-                     {"401", unauthorized},
-                     {"404", not_found}}}};
-  paths["/api/jobs/{id}/files/{name}"]["parameters"] = json::array(
-      {idParameter(),
-       {{"name", "name"}, {"in", "path"}, {"required", true},
-        {"schema", {{"type", "string"},
-                    {"pattern", "^(job\\.json|series\\.csv|summary\\.json|result\\.h5|packing\\.vtu|packing\\.pvd|"
-                                "packing\\.png|packing_orientation\\.png|packing_cn\\.png|density\\.png|"
-                                "packing_[0-9]{4}\\.vtu)$"}}}},
-       {{"name", "inline"}, {"in", "query"}, {"required", false}, {"schema", {{"type", "integer"}, {"enum", {1}}}},
-        {"description", "1: no Content-Disposition attachment"}}});
-  paths["/api/jobs/{id}/files/{name}"]["get"] = {
-      {"summary", "a result file; Range requests answered with 206"},
-      {"responses", {{"200", {{"description", "the file"}}},
-                     {"206", {{"description", "the requested byte range"}}},
-                     {"401", unauthorized},
-                     {"404", errorResponse("no such job, or no such file")},
-                     {"416", errorResponse("the range is outside the file")}}}};
+  json paths = json::object();
+  for (const ApiRoute& route : apiRoutes()) {
+    std::string method = route.method;
+    for (auto& c : method) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    json operation = route.operation;
+    operation["operationId"] = route.operation_id;
+    json& item = paths[route.path];
+    item[method] = operation;
+    const auto names = pathParameterNames(route.path);
+    if (!names.empty() && !item.contains("parameters")) {
+      item["parameters"] = json::array();
+      for (const auto& name : names) item["parameters"].push_back(pathParameter(name));
+    }
+  }
   return {{"openapi", "3.0.3"},
           {"info", {{"title", "cubepack job server"},
                     {"version", std::string(cubepackVersion())},

@@ -1,6 +1,9 @@
 #include "cubepack/server/run_server.hpp"
 
 #include <arpa/inet.h>
+#include <ifaddrs.h>
+#include <netinet/in.h>
+#include <unistd.h>
 #include <httplib.h>
 #include <pthread.h>
 #include <signal.h>
@@ -16,6 +19,7 @@
 #include "cubepack/server/job_store.hpp"
 #include "cubepack/server/progress_hub.hpp"
 #include "cubepack/server/server_log.hpp"
+#include "limited_http_server.hpp"
 
 #ifndef CUBEPACK_WEB_DIR
 #define CUBEPACK_WEB_DIR "web"
@@ -29,6 +33,38 @@ bool isLoopback(const std::string& host) {
   if (host == "localhost" || host == "::1") return true;
   in_addr address{};
   return inet_pton(AF_INET, host.c_str(), &address) == 1 && (ntohl(address.s_addr) >> 24) == 127;
+}
+
+/// An address as a Host header gives it: IPv6 in brackets.
+std::string asHostName(const std::string& address) {
+  return address.find(':') != std::string::npos && address.front() != '[' ? "[" + address + "]" : address;
+}
+
+/// The names a Host header may give besides loopback: those of --allow-host, the address listened on, and
+/// when that is every address (0.0.0.0 or ::), the machine's name and the addresses of its interfaces.
+std::vector<std::string> hostNames(const ServeOptions& options) {
+  std::vector<std::string> names = options.allow_hosts;
+  if (isLoopback(options.host)) return names;
+  if (options.host != "0.0.0.0" && options.host != "::" && options.host != "[::]") {
+    names.push_back(asHostName(options.host));
+    return names;
+  }
+  char name[256] = {};
+  if (gethostname(name, sizeof name - 1) == 0 && name[0]) names.emplace_back(name);
+  ifaddrs* list = nullptr;
+  if (getifaddrs(&list) == 0) {
+    for (const ifaddrs* a = list; a; a = a->ifa_next) {
+      if (!a->ifa_addr) continue;
+      char text[INET6_ADDRSTRLEN] = {};
+      if (a->ifa_addr->sa_family == AF_INET)
+        inet_ntop(AF_INET, &reinterpret_cast<const sockaddr_in*>(a->ifa_addr)->sin_addr, text, sizeof text);
+      else if (a->ifa_addr->sa_family == AF_INET6)
+        inet_ntop(AF_INET6, &reinterpret_cast<const sockaddr_in6*>(a->ifa_addr)->sin6_addr, text, sizeof text);
+      if (text[0]) names.push_back(asHostName(text));
+    }
+    freeifaddrs(list);
+  }
+  return names;
 }
 
 }  // namespace
@@ -69,12 +105,21 @@ int runServer(ServeOptions options) {
                             {"restarted", recovery.restarted},
                             {"data", options.data.string()}});
 
-    httplib::Server http;
-    HttpApi api(store, queue, hub, log, HttpApiSettings{jobs_dir, options.web, options.token, options.limits});
+    LimitedHttpServer http(options.connections);
+    HttpApiSettings settings;
+    settings.jobs_dir = jobs_dir;
+    settings.web_dir = options.web;
+    settings.token = options.token;
+    settings.limits = options.limits;
+    settings.allowed_hosts = hostNames(options);
+    settings.allowed_origins = options.allow_origins;
+    settings.connections = &http.connections();
+    HttpApi api(store, queue, hub, log, settings);
     api.install(http);
     int port = options.port;
     if (port == 0) port = http.bind_to_any_port(options.host);
     else if (!http.bind_to_port(options.host, port)) port = -1;
+    http.widenBacklog(static_cast<int>(std::min<std::size_t>(options.connections.max_connections, 4096)));
     if (port <= 0) {
       log.write("error", {{"error", "cannot listen on " + options.host + ":" + std::to_string(options.port)}});
       queue.shutdown();
@@ -85,6 +130,9 @@ int runServer(ServeOptions options) {
                             {"workers", queue.workers()},
                             {"threads_per_job", queue.threadsFor(0)},
                             {"token", options.token.has_value()},
+                            {"allowed_hosts", settings.allowed_hosts},
+                            {"allowed_origins", settings.allowed_origins},
+                            {"max_connections", options.connections.max_connections},
                             {"version", std::string(cubepackVersion())}});
 
     std::atomic<bool> signalled{false};

@@ -5,8 +5,10 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "cubepack/jobs/job_submission.hpp"
+#include "cubepack/server/connection_registry.hpp"
 
 namespace cubepack::server {
 
@@ -20,6 +22,9 @@ struct ServeOptions {
   std::optional<std::string> token;        ///< bearer token; default $CUBEPACK_TOKEN
   std::filesystem::path web;               ///< the page's folder; default the source tree's web/
   SubmissionLimits limits;
+  std::vector<std::string> allow_hosts;    ///< Host names (or addresses) of this server besides loopback
+  std::vector<std::string> allow_origins;  ///< origins whose pages may use the API (CORS); none by default
+  ConnectionLimits connections;            ///< connections at once, per client, and their timeouts
 };
 
 /// Run the server until SIGTERM/SIGINT; returns the exit code (2 for bad options, 1 if it cannot start).
