@@ -97,7 +97,12 @@ class ConnectionStream : public httplib::Stream {
   ConnectionStream(int fd, const ConnectionLimits& limits) : fd_(fd), limits_(limits) {}
 
   /// Reads of the request line and headers end at `deadline`; later ones wait at most the I/O timeout each.
-  void setHeaderDeadline(std::optional<Clock::time_point> deadline) { header_deadline_ = deadline; }
+  void setHeaderDeadline(std::optional<Clock::time_point> deadline) {
+    header_deadline_ = deadline;
+    header_timed_out_ = false;
+  }
+  /// The request line and headers did not come in time.
+  [[nodiscard]] bool headerTimedOut() const { return header_timed_out_; }
   [[nodiscard]] bool hasBufferedBytes() const { return begin_ < end_; }
   /// Forget what was read past the last request: requests are not pipelined, and the rest of a request
   /// httplib could not parse must not be taken for the next one.
@@ -117,7 +122,10 @@ class ConnectionStream : public httplib::Stream {
 
   ssize_t read(char* ptr, size_t size) override {
     if (!hasBufferedBytes()) {
-      if (!waitFor(fd_, POLLIN, readDeadline())) return -1;
+      if (!waitFor(fd_, POLLIN, readDeadline())) {
+        header_timed_out_ = header_deadline_.has_value();
+        return -1;
+      }
       ssize_t n;
       do n = ::recv(fd_, buffer_.data(), buffer_.size(), 0);
       while (n < 0 && errno == EINTR);
@@ -174,6 +182,7 @@ class ConnectionStream : public httplib::Stream {
   int fd_;
   const ConnectionLimits& limits_;
   std::optional<Clock::time_point> header_deadline_;
+  bool header_timed_out_ = false;
   std::array<char, 4096> buffer_{};
   std::size_t begin_ = 0, end_ = 0;
 };
@@ -232,7 +241,7 @@ bool LimitedHttpServer::process_and_close_socket(socket_t sock) {
         connections_.setBusy(id, true);
       });
       connections_.setBusy(id, false);
-      if (!ok || connection_closed || last || close_after_response) break;
+      if (!ok || connection_closed || last || close_after_response || stream.headerTimedOut()) break;
     }
     connections_.remove(id);
   }

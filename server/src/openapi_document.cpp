@@ -126,6 +126,13 @@ json openApiDocument() {
     for (auto& c : method) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     json operation = route.operation;
     operation["operationId"] = route.operation_id;
+    // What the guards answer on every operation (request_guard.hpp).
+    json& responses = operation["responses"];
+    if (!responses.contains("403"))
+      responses["403"] = openapi::errorResponse(
+          "Host is not a name of this server, or a state-changing request came from another site's page (Origin)");
+    if (operation.contains("requestBody") && !responses.contains("415"))
+      responses["415"] = openapi::errorResponse("the body is not sent as Content-Type: application/json");
     json& item = paths[route.path];
     item[method] = operation;
     const auto names = pathParameterNames(route.path);
