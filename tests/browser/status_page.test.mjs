@@ -2,12 +2,15 @@
 // playwright-core. Submits a tiny job through the form, watches the chart gain points and the job finish,
 // downloads a result file, checks that a bad value shows the server's message next to its field, that the
 // page says so when the server is gone and recovers when it is back, and that the console stays clean.
+// A page of another origin (a second local HTTP server) tries to submit a job and read the job list: the
+// server refuses it, while its own page (with and without a token) works.
 //
 // Usage: node status_page.test.mjs CUBEPACK_BINARY SOURCE_DIR OUTPUT_DIR
 // Screenshots (1280 and 400 px wide) and the downloaded file go to OUTPUT_DIR.
 
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
+import http from 'node:http';
 import { createRequire } from 'node:module';
 import os from 'node:os';
 import path from 'node:path';
@@ -41,6 +44,8 @@ const dataDir = path.join(scratch, 'data');
 let server = null;
 let context = null;
 let passed = 0;
+let otherSite = null;
+const refusals = [];  // the server's "refused" log lines
 
 function check(condition, what) {
   if (!condition) throw new Error(`check failed: ${what}`);
@@ -49,8 +54,8 @@ function check(condition, what) {
 }
 
 /** Starts `cubepack serve` and resolves with the port of its "listening" log line. */
-function startServer(port) {
-  const child = spawn(binary, ['serve', '--port', String(port), '--data', dataDir, '--web', webDir, '--workers', '1'],
+function startServer(port, extraArgs = []) {
+  const child = spawn(binary, ['serve', '--port', String(port), '--data', dataDir, '--web', webDir, '--workers', '1', ...extraArgs],
     { stdio: ['ignore', 'inherit', 'pipe'] });
   server = child;
   return new Promise((resolve, reject) => {
@@ -65,6 +70,7 @@ function startServer(port) {
         return;
       }
       if (entry.event !== 'request') process.stderr.write(`server: ${line}\n`);  // one per poll: too many
+      if (entry.event === 'refused') refusals.push(entry);
       if (entry.event === 'listening' && Number.isInteger(entry.port)) {
         clearTimeout(timer);
         resolve(entry.port);
@@ -80,6 +86,34 @@ function stopServer() {
     child.on('exit', resolve);
     child.kill('SIGTERM');
   });
+}
+
+/** A page on a second origin (another port of 127.0.0.1) that tries to use the cubepack server's API. */
+function startOtherSite(apiBase) {
+  const page = `<!doctype html><title>another site</title><script>
+    window.attempts = (async () => {
+      const job = JSON.stringify({ name: 'from-another-site', particle: { count: 10 } });
+      const out = {};
+      for (const [what, init] of [
+        ['simple', { method: 'POST', body: job, headers: { 'Content-Type': 'text/plain' } }],
+        ['json', { method: 'POST', body: job, headers: { 'Content-Type': 'application/json' } }],
+        ['list', { method: 'GET' }],
+      ]) {
+        try {
+          const response = await fetch('${apiBase}/api/jobs', init);
+          out[what] = 'answered ' + response.status;
+        } catch (error) {
+          out[what] = 'refused: ' + error.name;
+        }
+      }
+      return out;
+    })();
+  </script>`;
+  const site = http.createServer((request, response) => {
+    response.writeHead(200, { 'Content-Type': 'text/html; charset=utf-8' });
+    response.end(page);
+  });
+  return new Promise((resolve) => site.listen(0, '127.0.0.1', () => resolve(site)));
 }
 
 async function main() {
@@ -212,6 +246,27 @@ async function main() {
     wideElements.length ? `; too wide: ${wideElements.join(', ')}` : ''})`);
   await page.setViewportSize({ width: 1280, height: 900 });
 
+  // Another site's page tries the API: the browser sends its simple POST, the server refuses it (403), the
+  // JSON POST's preflight is refused so it is never sent, and the list cannot be read across origins.
+  const jobsBefore = (await (await page.request.get(`${base}/api/jobs`)).json()).jobs.length;
+  otherSite = await startOtherSite(base);
+  const other = await context.newPage();
+  const refusedBefore = refusals.length;
+  await other.goto(`http://127.0.0.1:${otherSite.address().port}/`);
+  const attempts = await other.evaluate(() => window.attempts);
+  await page.waitForTimeout(200);  // the server's log lines of the refusals
+  const seen = refusals.slice(refusedBefore).map((entry) => `${entry.method} ${entry.status} ${entry.field}`);
+  console.log(`# another site's attempts: ${JSON.stringify(attempts)}; the server refused: ${seen.join(', ')}`);
+  check(attempts.simple.startsWith('refused') && attempts.json.startsWith('refused') && attempts.list.startsWith('refused'),
+    'another site\'s page can neither submit a job nor read the job list');
+  check(seen.includes('POST 403 Origin'), 'the server refuses the other site\'s simple POST with 403 (Origin)');
+  check(seen.includes('OPTIONS 403 Origin'), 'the server refuses the other site\'s preflight of a JSON POST');
+  const jobsAfter = (await (await page.request.get(`${base}/api/jobs`)).json()).jobs.length;
+  check(jobsAfter === jobsBefore, `the other site made no job (${jobsBefore} jobs before and after)`);
+  await other.close();
+  otherSite.close();
+  otherSite = null;
+
   check(consoleErrors.length === 0, `no errors in the browser console${consoleErrors.length ? `: ${consoleErrors.join(' | ')}` : ''}`);
 
   // The server goes away: the page says so; it comes back on the same port: the page recovers.
@@ -225,6 +280,28 @@ async function main() {
   check(true, 'the page reconnects when the server is back');
   await page.waitForSelector(`.job-table tr[data-job-id="${created.id}"]`);
   check(true, 'the job list is back after reconnecting');
+
+  // With a token: the page given it in its address lists, submits and cancels, its requests carrying it.
+  await stopServer();
+  port = await startServer(port, ['--token', 'browser-token']);
+  expectingErrors = false;
+  await page.goto(`${base}/?token=browser-token#job=${created.id}`);
+  await page.waitForSelector(`.job-table tr[data-job-id="${created.id}"]`);
+  await page.waitForSelector('#job-view .badge-done');
+  check(true, 'with a token the page lists the jobs and shows a finished one');
+  await page.fill('[name="name"]', 'browser-token-job');
+  const [withToken] = await Promise.all([
+    page.waitForResponse((response) => response.url().endsWith('/api/jobs') && response.request().method() === 'POST'),
+    page.click('button[type="submit"]'),
+  ]);
+  check(withToken.status() === 201, 'with a token the page submits a job');
+  const tokenJob = await withToken.json();
+  await page.waitForSelector('#job-view .badge-running, #job-view .badge-queued', { timeout: kJobFinish_ms });
+  await page.focus('#job-view button.danger');
+  await page.keyboard.press('Enter');
+  await page.waitForSelector('#job-view .badge-cancelled', { timeout: kJobFinish_ms });
+  check(true, `with a token the page cancels its job (${tokenJob.id})`);
+  check(consoleErrors.length === 0, `no errors in the browser console with a token${consoleErrors.length ? `: ${consoleErrors.join(' | ')}` : ''}`);
 }
 
 // Killed from outside (CTest's timeout, Ctrl-C): take the server down too, it would outlive the test.
@@ -244,6 +321,7 @@ try {
   console.log(`${passed} passed, 1 failed`);
   process.exitCode = 1;
 } finally {
+  if (otherSite) otherSite.close();
   if (context) await context.close().catch(() => {});
   await stopServer();
   fs.rmSync(scratch, { recursive: true, force: true });
