@@ -1,8 +1,5 @@
 #include "cubepack/io/checkpoint_file.hpp"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -15,16 +12,6 @@ namespace cubepack {
 namespace {
 
 constexpr const char* kFormat = "cubepack-checkpoint-1";
-
-/// Make the file's bytes durable before the rename publishes it.
-void syncFile(const std::filesystem::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY);
-  if (fd < 0) throw std::runtime_error("cannot open " + path.string() + " to sync it: " + std::strerror(errno));
-  const int rc = ::fsync(fd);
-  const int saved_errno = errno;
-  ::close(fd);
-  if (rc != 0) throw std::runtime_error("cannot sync " + path.string() + ": " + std::strerror(saved_errno));
-}
 
 }  // namespace
 
@@ -131,21 +118,14 @@ Checkpoint readCheckpointGroup(const H5::Group& group) {
 
 void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& checkpoint) {
   H5::Exception::dontPrint();
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
   try {
-    {
-      H5::H5File file(tmp.string(), H5F_ACC_TRUNC);
+    // Built in memory, written aside, synced and renamed: a kill or a full disk mid-write leaves the previous one.
+    h5::writeFileAtomically(path, [&](H5::H5File& file) {
       h5::writeAttribute(file, "format", std::string(kFormat));
       h5::writeAttribute(file, "version", std::string(CUBEPACK_VERSION));
       h5::writeCheckpointGroup(file, checkpoint);
-      file.close();
-    }
-    syncFile(tmp);
-    std::filesystem::rename(tmp, path);
+    });
   } catch (...) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
     h5::rethrow("cannot write checkpoint " + path.string());
   }
 }

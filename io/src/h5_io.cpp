@@ -1,5 +1,11 @@
 #include "h5_io.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include <stdexcept>
 #include <type_traits>
 
@@ -304,6 +310,46 @@ std::vector<ProgressRecord> readSeries(const H5::Group& group) {
                  mean_cn[i],        kinetic_energy[i], bed_height[i],                displacement[i]};
   }
   return series;
+}
+
+void writeFileAtomically(const std::filesystem::path& path, const std::function<void(H5::H5File&)>& fill) {
+  std::vector<char> image;
+  {
+    H5::FileAccPropList access;
+    // The core driver: the file lives in memory only (no backing store), grown 1 MiB at a time.
+    if (H5Pset_fapl_core(access.getId(), 1 << 20, 0) < 0) throw std::runtime_error("cannot set up an HDF5 file in memory");
+    H5::H5File file(path.filename().string() + ".in-memory", H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
+    fill(file);
+    file.flush(H5F_SCOPE_GLOBAL);
+    const ssize_t size = H5Fget_file_image(file.getId(), nullptr, 0);
+    if (size <= 0) throw std::runtime_error("cannot take the image of an HDF5 file in memory");
+    image.resize(static_cast<std::size_t>(size));
+    if (H5Fget_file_image(file.getId(), image.data(), image.size()) != size)
+      throw std::runtime_error("cannot take the image of an HDF5 file in memory");
+  }
+  std::filesystem::path aside = path;
+  aside += ".tmp";
+  const int fd = ::open(aside.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + aside.string() + ": " + std::strerror(errno));
+  std::size_t written = 0;
+  int error = 0;
+  while (written < image.size()) {
+    const ssize_t n = ::write(fd, image.data() + written, image.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      error = n < 0 ? errno : ENOSPC;
+      break;
+    }
+    written += static_cast<std::size_t>(n);
+  }
+  if (!error && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && !error) error = errno;
+  if (error) {
+    std::error_code ignored;
+    std::filesystem::remove(aside, ignored);
+    throw std::runtime_error("cannot write " + aside.string() + ": " + std::strerror(error));
+  }
+  std::filesystem::rename(aside, path);
 }
 
 void rethrow(const std::string& what) {

@@ -6,6 +6,8 @@
 #include <H5Cpp.h>
 
 #include <cstdint>
+#include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,6 +19,12 @@ namespace cubepack::h5 {
 /// Native HDF5 type of a C++ element type.
 template <class T>
 const H5::PredType& nativeType();
+
+/// Write an HDF5 file whose contents `fill` makes: built in memory, then written beside `path`, synced and
+/// renamed onto it. A failed write (a full disk) is then an ordinary error of this function, the file
+/// beside is removed, and `path` keeps what it held; HDF5 itself never meets the failing disk (after a
+/// failed write to disk, closing an HDF5 file can crash the process).
+void writeFileAtomically(const std::filesystem::path& path, const std::function<void(H5::H5File&)>& fill);
 
 // --- attributes (scalars, short fixed arrays, strings) ---
 void writeAttribute(const H5::H5Object& object, const std::string& name, double value);

@@ -308,21 +308,22 @@ void writeAnalysis(const H5::Group& g, const analysis::PackingAnalysis& a) {
 void writeResultFile(const std::filesystem::path& path, const ResultFile& result, const ResultAnalyses& analyses) {
   H5::Exception::dontPrint();
   try {
-    const Snapshot& s = result.snapshot;
-    H5::H5File file(path.string(), H5F_ACC_TRUNC);
-    writeAttribute(file, "format", std::string(kFormat));
-    writeAttribute(file, "version", std::string(CUBEPACK_VERSION));
-    writeAttribute(file, "job", result.job_json);
-    writeAttribute(file, "shape_count", static_cast<int>(s.shapes.size()));
-    writeState(file.createGroup("state"), s);
-    writeContainer(file.createGroup("container"), s.container, s.container_offset);
-    for (std::size_t k = 0; k < s.shapes.size(); ++k) writeShape(file.createGroup(shapeGroupName(k)), s.shapes[k]);
-    writeSeries(file.createGroup("series"), result.series);
-    const H5::Group group = file.createGroup("analysis");
-    if (analyses.final_packing) writeAnalysis(group.createGroup("final"), *analyses.final_packing);
-    if (analyses.loose_packing) writeAnalysis(group.createGroup("loose"), *analyses.loose_packing);
-    if (result.checkpoint) writeCheckpointGroup(file.createGroup("checkpoint"), *result.checkpoint);
-    file.close();
+    // Built in memory, written aside and renamed: a full disk leaves no torn file and never reaches HDF5.
+    writeFileAtomically(path, [&](H5::H5File& file) {
+      const Snapshot& s = result.snapshot;
+      writeAttribute(file, "format", std::string(kFormat));
+      writeAttribute(file, "version", std::string(CUBEPACK_VERSION));
+      writeAttribute(file, "job", result.job_json);
+      writeAttribute(file, "shape_count", static_cast<int>(s.shapes.size()));
+      writeState(file.createGroup("state"), s);
+      writeContainer(file.createGroup("container"), s.container, s.container_offset);
+      for (std::size_t k = 0; k < s.shapes.size(); ++k) writeShape(file.createGroup(shapeGroupName(k)), s.shapes[k]);
+      writeSeries(file.createGroup("series"), result.series);
+      const H5::Group group = file.createGroup("analysis");
+      if (analyses.final_packing) writeAnalysis(group.createGroup("final"), *analyses.final_packing);
+      if (analyses.loose_packing) writeAnalysis(group.createGroup("loose"), *analyses.loose_packing);
+      if (result.checkpoint) writeCheckpointGroup(file.createGroup("checkpoint"), *result.checkpoint);
+    });
   } catch (...) {
     rethrow("cannot write result file " + path.string());
   }

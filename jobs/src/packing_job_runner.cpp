@@ -1,6 +1,8 @@
 #include "cubepack/jobs/packing_job_runner.hpp"
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <fstream>
 #include <optional>
 #include <stdexcept>
@@ -22,7 +24,8 @@ using Clock = std::chrono::steady_clock;
 void writeText(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path);
   out << text;
-  if (!out) throw std::runtime_error("cannot write " + path.string());
+  out.close();  // the bytes reach the file here: a full disk shows now, not never
+  if (!out) throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
 }
 
 
@@ -113,7 +116,13 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
       // Written aside and renamed, so a kill mid-write never leaves a torn loose.h5 for a resume to read.
       auto loose_tmp = loose_path;
       loose_tmp += ".tmp";
-      writeResultFile(loose_tmp, loose_file, ResultAnalyses{std::nullopt, loose});
+      try {
+        writeResultFile(loose_tmp, loose_file, ResultAnalyses{std::nullopt, loose});
+      } catch (...) {
+        std::error_code ignored;
+        std::filesystem::remove(loose_tmp, ignored);
+        throw;
+      }
       std::filesystem::rename(loose_tmp, loose_path);
     }
     if (snapshots.due(previous, record, packing.protocolState().vibration_start))

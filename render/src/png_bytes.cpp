@@ -4,6 +4,8 @@
 #include <vtkNew.h>
 #include <vtkPNGReader.h>
 
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
@@ -15,7 +17,13 @@ void writeBytes(const std::filesystem::path& path, const std::vector<std::uint8_
   {
     std::ofstream out(aside, std::ios::binary);
     out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (!out) throw std::runtime_error("cannot write " + path.string());
+    out.close();  // the bytes reach the file here: a full disk shows now
+    if (!out) {
+      const std::string reason = std::strerror(errno);
+      std::error_code ignored;
+      std::filesystem::remove(aside, ignored);
+      throw std::runtime_error("cannot write " + path.string() + ": " + reason);
+    }
   }
   std::filesystem::rename(aside, path);
 }

@@ -1,6 +1,8 @@
 #include "cubepack/render/pvd_file.hpp"
 
 #include <cstdio>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 
@@ -39,7 +41,13 @@ void writePvd(const std::filesystem::path& path, const std::vector<PvdEntry>& en
       out << "    <DataSet timestep=\"" << time << "\" group=\"\" part=\"0\" file=\"" << escaped(e.file) << "\"/>\n";
     }
     out << "  </Collection>\n</VTKFile>\n";
-    if (!out) throw std::runtime_error("cannot write " + path.string());
+    out.close();  // the bytes reach the file here: a full disk shows now
+    if (!out) {
+      const std::string reason = std::strerror(errno);
+      std::error_code ignored;
+      std::filesystem::remove(aside, ignored);
+      throw std::runtime_error("cannot write " + path.string() + ": " + reason);
+    }
   }
   std::filesystem::rename(aside, path);
 }

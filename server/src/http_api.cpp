@@ -44,6 +44,7 @@ std::string reasonFor(int status) {
     case 431: return "the request headers are too large";
     case 500: return "internal error";
     case 503: return "the server is busy";
+    case 507: return "the server's disk is full";
     default: return "HTTP status " + std::to_string(status);
   }
 }
@@ -197,6 +198,10 @@ void HttpApi::installGuards(httplib::Server& server) {
     std::string what = "unknown";
     try {
       if (error) std::rethrow_exception(error);
+    } catch (const StoreFull& e) {
+      log_.write("error", {{"method", req.method}, {"path", req.path}, {"error", e.what()}});
+      return sendError(res, 507, std::string("the server's disk is full, so nothing was changed (") + e.what() +
+                                     "); try again once space is freed");
     } catch (const std::exception& e) {
       what = e.what();
     } catch (...) {
@@ -239,7 +244,8 @@ void HttpApi::getHealth(const Request&, Response& res, const PathParams&) {
                       {"queue_length", queue_.queued()},
                       {"running", queue_.running()},
                       {"workers", queue_.workers()},
-                      {"connections", settings_.connections ? settings_.connections->open() : 0}});
+                      {"connections", settings_.connections ? settings_.connections->open() : 0},
+                      {"unsaved_changes", store_.pending()}});
 }
 
 void HttpApi::getOpenApi(const Request&, Response& res, const PathParams&) { sendJson(res, 200, openApiDocument()); }
@@ -292,6 +298,23 @@ void HttpApi::cancelJob(const Request&, Response& res, const PathParams& params)
   sendJson(res, 202, jobObjectJson(now ? *now : *job, settings_.jobs_dir / job->id, queue_.liveProgress(job->id)));
 }
 
+void HttpApi::resumeJob(const Request&, Response& res, const PathParams& params) {
+  const auto job = findJob(params, res);
+  if (!job) return;
+  switch (queue_.resume(job->id)) {
+    case JobQueue::ResumeResult::Unknown: return sendError(res, 404, "no job " + job->id, "id");
+    case JobQueue::ResumeResult::Done: return sendError(res, 409, "the job is done: there is nothing to resume");
+    case JobQueue::ResumeResult::NotStopped:
+      return sendError(res, 409, "the job is " + std::string(statusName(job->status)) + ": only a failed or cancelled "
+                                 "job can be resumed");
+    case JobQueue::ResumeResult::QueueFull:
+      return sendError(res, 503, "the queue is full (--max-queued); try again later");
+    case JobQueue::ResumeResult::Queued: break;
+  }
+  const auto now = store_.find(job->id);
+  sendJson(res, 202, jobObjectJson(now ? *now : *job, settings_.jobs_dir / job->id));
+}
+
 void HttpApi::streamProgress(const Request& req, Response& res, const PathParams& params) {
   const auto job = findJob(params, res);
   if (!job) return;
@@ -326,7 +349,7 @@ const std::map<std::string, HttpApi::Handler, std::less<>>& HttpApi::handlers() 
       {"getHealth", &HttpApi::getHealth},   {"getOpenApi", &HttpApi::getOpenApi},
       {"listJobs", &HttpApi::listJobs},     {"submitJob", &HttpApi::submitJob},
       {"getJob", &HttpApi::getJob},         {"cancelJob", &HttpApi::cancelJob},
-      {"streamProgress", &HttpApi::streamProgress}, {"listFiles", &HttpApi::listFiles},
+      {"resumeJob", &HttpApi::resumeJob},   {"streamProgress", &HttpApi::streamProgress}, {"listFiles", &HttpApi::listFiles},
       {"getFile", &HttpApi::getFile},
   };
   return table;

@@ -17,6 +17,43 @@ using Clock = std::chrono::steady_clock;
 // The store's copy of a running job's progress is refreshed this often (and on each phase change); the
 // live copy in memory serves the API in between.
 constexpr auto kProgressSaveInterval = std::chrono::seconds(1);
+// How often an idle worker tries to write the store's changes that waited for disk space.
+constexpr auto kStoreRetryInterval = std::chrono::seconds(2);
+// A failure while the data folder has less than this free is taken for a full disk.
+constexpr std::uintmax_t kLowSpace = 256 * 1024;
+
+/// The name of the file in `folder` that `error` names ("checkpoint.h5" for ".../<id>/checkpoint.h5.tmp").
+std::string fileNamed(const std::string& error, const std::filesystem::path& folder) {
+  const std::string prefix = folder.string() + "/";
+  const auto at = error.find(prefix);
+  if (at == std::string::npos) return "";
+  std::string name;
+  for (std::size_t i = at + prefix.size(); i < error.size(); ++i) {
+    const char c = error[i];
+    if (c == ':' || c == ' ' || c == ')' || c == '\'' || c == '"' || c == '/') break;
+    name += c;
+  }
+  constexpr std::string_view kAside = ".tmp";
+  if (name.size() > kAside.size() && name.ends_with(kAside)) name.resize(name.size() - kAside.size());
+  return name;
+}
+
+/// For a job that failed because its data folder is full: a message that says so, which file it was
+/// writing, and how to go on; nullopt for any other failure.
+std::optional<std::string> diskFullMessage(const std::string& error, const std::filesystem::path& folder,
+                                           const std::string& id) {
+  std::error_code ec;
+  const auto space = std::filesystem::space(folder.parent_path(), ec);
+  const bool says_so = error.find("No space left on device") != std::string::npos ||
+                       error.find("disk is full") != std::string::npos ||
+                       error.find("errno = 28") != std::string::npos;
+  if (!says_so && (ec || space.available >= kLowSpace)) return std::nullopt;
+  const std::string file = fileNamed(error, folder);
+  return "no space left on device writing " + (file.empty() ? std::string("the job's files") : file) + " (" +
+         std::to_string(ec ? 0 : space.available / 1024) + " KiB free in " + folder.parent_path().parent_path().string() +
+         "); the job's last checkpoint is kept: free some space, then resume it with POST /api/jobs/" + id +
+         "/resume. (" + error + ")";
+}
 
 }  // namespace
 
@@ -60,8 +97,8 @@ JobQueue::SubmitResult JobQueue::submit(const JobRecord& job) {
   {
     std::lock_guard lock(mutex_);
     if (stopping_ || queue_.size() >= settings_.max_queued) return SubmitResult::QueueFull;
+    store_.insert(job);  // throws StoreFull when the disk is full: nothing else has changed
     hub_.open(job.id);
-    store_.insert(job);
     queue_.push_back(job.id);
   }
   log_.write("job", {{"id", job.id}, {"name", job.name}, {"status", "queued"}});
@@ -90,6 +127,25 @@ JobQueue::CancelResult JobQueue::cancel(const std::string& id) {
   hub_.close(id, "cancelled");
   log_.write("job", {{"id", id}, {"status", "cancelled"}});
   return CancelResult::Cancelled;
+}
+
+JobQueue::ResumeResult JobQueue::resume(const std::string& id) {
+  {
+    std::lock_guard lock(mutex_);
+    if (running_.count(id) || std::find(queue_.begin(), queue_.end(), id) != queue_.end())
+      return ResumeResult::NotStopped;
+    const auto job = store_.find(id);
+    if (!job) return ResumeResult::Unknown;
+    if (job->status == JobStatus::Done) return ResumeResult::Done;
+    if (!isFinished(job->status)) return ResumeResult::NotStopped;
+    if (stopping_ || queue_.size() >= settings_.max_queued) return ResumeResult::QueueFull;
+    store_.setStatus(id, JobStatus::Queued);
+    hub_.open(id);
+    queue_.push_back(id);
+  }
+  log_.write("job", {{"id", id}, {"status", "queued"}, {"resumed_by", "api"}});
+  wake_.notify_one();
+  return ResumeResult::Queued;
 }
 
 std::optional<JobProgress> JobQueue::liveProgress(const std::string& id) {
@@ -125,13 +181,25 @@ void JobQueue::work() {
     std::string id;
     {
       std::unique_lock lock(mutex_);
-      wake_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+      while (!stopping_ && queue_.empty()) {
+        if (!wake_.wait_for(lock, kStoreRetryInterval, [&] { return stopping_ || !queue_.empty(); }) &&
+            store_.pending() > 0) {
+          lock.unlock();
+          store_.retryPending();
+          lock.lock();
+        }
+      }
       if (stopping_) return;
       id = queue_.front();
       queue_.pop_front();
       running_[id] = std::make_shared<Running>();
     }
-    runOne(id);
+    try {
+      runOne(id);
+    } catch (const std::exception& e) {
+      // A worker never ends with an error: the job is failed and the next one runs.
+      log_.write("error", {{"id", id}, {"error", e.what()}});
+    }
     std::lock_guard lock(mutex_);
     running_.erase(id);
   }
@@ -143,10 +211,12 @@ void JobQueue::runOne(const std::string& id) {
     std::lock_guard lock(mutex_);
     state = running_.at(id);
   }
-  auto fail = [&](const std::string& message) {
+  auto fail = [&](const std::string& error) {
+    const auto full = diskFullMessage(error, settings_.jobs_dir / id, id);
+    const std::string message = full.value_or(error);
     store_.setStatus(id, JobStatus::Failed, message);
     hub_.close(id, "failed");
-    log_.write("job", {{"id", id}, {"status", "failed"}, {"error", message}});
+    log_.write("job", {{"id", id}, {"status", "failed"}, {"disk_full", full.has_value()}, {"error", message}});
   };
   try {
     const auto record = store_.find(id);

@@ -62,7 +62,10 @@ class Statement {
     const int rc = sqlite3_step(stmt_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    throw std::runtime_error(std::string("jobs.db: ") + sqlite3_errmsg(db_));
+    const std::string message = std::string("jobs.db: ") + sqlite3_errmsg(db_);
+    sqlite3_reset(stmt_);
+    if (rc == SQLITE_FULL || sqlite3_extended_errcode(db_) == SQLITE_IOERR_WRITE) throw StoreFull(message);
+    throw std::runtime_error(message);
   }
   std::string text(int i) const {
     const auto* p = sqlite3_column_text(stmt_, i);
@@ -159,45 +162,80 @@ std::optional<JobRecord> JobStore::find(const std::string& id) {
   Statement s(db_, std::string("SELECT ") + kColumns + " FROM jobs WHERE id = ?");
   s.bind(1, id);
   if (!s.step()) return std::nullopt;
-  return readRow(s);
+  JobRecord record = readRow(s);
+  overlay(record);
+  return record;
 }
 
 std::vector<JobRecord> JobStore::all() {
   std::lock_guard lock(mutex_);
   Statement s(db_, std::string("SELECT ") + kColumns + " FROM jobs ORDER BY seq DESC");
   std::vector<JobRecord> out;
-  while (s.step()) out.push_back(readRow(s));
+  while (s.step()) {
+    out.push_back(readRow(s));
+    overlay(out.back());
+  }
   return out;
 }
 
 std::vector<JobRecord> JobStore::withStatus(JobStatus status) {
   std::lock_guard lock(mutex_);
-  Statement s(db_, std::string("SELECT ") + kColumns + " FROM jobs WHERE status = ? ORDER BY seq");
-  s.bind(1, std::string(statusName(status)));
+  Statement s(db_, std::string("SELECT ") + kColumns + " FROM jobs ORDER BY seq");
   std::vector<JobRecord> out;
-  while (s.step()) out.push_back(readRow(s));
+  while (s.step()) {
+    JobRecord record = readRow(s);
+    overlay(record);
+    if (record.status == status) out.push_back(std::move(record));
+  }
   return out;
 }
 
 void JobStore::setStatus(const std::string& id, JobStatus status, const std::optional<std::string>& error) {
   std::lock_guard lock(mutex_);
-  const std::string now = utcNow();
-  Statement s(db_,
-              "UPDATE jobs SET status = ?, error = ?, "
-              "started_at = CASE WHEN ? AND started_at IS NULL THEN ? ELSE started_at END, "
-              "finished_at = CASE WHEN ? THEN ? ELSE finished_at END WHERE id = ?");
-  s.bind(1, std::string(statusName(status)));
-  s.bind(2, error);
-  s.bind(3, long{status == JobStatus::Running});
-  s.bind(4, now);
-  s.bind(5, long{isFinished(status)});
-  s.bind(6, now);
-  s.bind(7, id);
-  s.step();
+  const StatusChange change{status, error, utcNow()};
+  flushPending();
+  const auto waiting = pending_.find(id);
+  if (waiting == pending_.end() || !waiting->second.status) {
+    try {
+      writeStatus(id, change);
+      return;
+    } catch (const StoreFull&) {
+    }
+  }
+  pending_[id].status = change;
 }
 
 void JobStore::setProgress(const std::string& id, const JobProgress& p) {
   std::lock_guard lock(mutex_);
+  flushPending();
+  const auto waiting = pending_.find(id);
+  if (waiting == pending_.end()) {
+    try {
+      writeProgress(id, p);
+      return;
+    } catch (const StoreFull&) {
+    }
+  }
+  pending_[id].progress = p;
+}
+
+void JobStore::writeStatus(const std::string& id, const StatusChange& change) {
+  Statement s(db_,
+              "UPDATE jobs SET status = ?, error = ?, "
+              "started_at = CASE WHEN ? AND started_at IS NULL THEN ? ELSE started_at END, "
+              "finished_at = CASE WHEN ? THEN ? WHEN ? THEN NULL ELSE finished_at END WHERE id = ?");
+  s.bind(1, std::string(statusName(change.status)));
+  s.bind(2, change.error);
+  s.bind(3, long{change.status == JobStatus::Running});
+  s.bind(4, change.at);
+  s.bind(5, long{isFinished(change.status)});
+  s.bind(6, change.at);
+  s.bind(7, long{change.status == JobStatus::Queued});
+  s.bind(8, id);
+  s.step();
+}
+
+void JobStore::writeProgress(const std::string& id, const JobProgress& p) {
   Statement s(db_,
               "UPDATE jobs SET phase = ?, progress = ?, time = ?, density = ?, loose_density = ?, mean_cn = ?, "
               "records = ? WHERE id = ?");
@@ -210,6 +248,49 @@ void JobStore::setProgress(const std::string& id, const JobProgress& p) {
   s.bind(7, p.records);
   s.bind(8, id);
   s.step();
+}
+
+void JobStore::flushPending() {
+  while (!pending_.empty()) {
+    auto it = pending_.begin();
+    try {
+      if (it->second.progress) {
+        writeProgress(it->first, *it->second.progress);
+        it->second.progress.reset();
+      }
+      if (it->second.status) {
+        writeStatus(it->first, *it->second.status);
+        it->second.status.reset();
+      }
+    } catch (const StoreFull&) {
+      return;
+    }
+    pending_.erase(it);
+  }
+}
+
+std::size_t JobStore::retryPending() {
+  std::lock_guard lock(mutex_);
+  flushPending();
+  return pending_.size();
+}
+
+std::size_t JobStore::pending() {
+  std::lock_guard lock(mutex_);
+  return pending_.size();
+}
+
+void JobStore::overlay(JobRecord& record) const {
+  const auto it = pending_.find(record.id);
+  if (it == pending_.end()) return;
+  if (const auto& change = it->second.status) {
+    record.status = change->status;
+    record.error = change->error;
+    if (change->status == JobStatus::Running && !record.started_at) record.started_at = change->at;
+    if (isFinished(change->status)) record.finished_at = change->at;
+    if (change->status == JobStatus::Queued) record.finished_at.reset();
+  }
+  if (it->second.progress) record.progress = *it->second.progress;
 }
 
 }  // namespace cubepack::server

@@ -236,7 +236,10 @@ bool LimitedHttpServer::process_and_close_socket(socket_t sock) {
       close_after_response = false;
       bool connection_closed = false;
       const bool last = served + 1 >= keep_alive_max_count_;
-      ok = process_request(stream, last, connection_closed, [&](httplib::Request&) {
+      ok = process_request(stream, last, connection_closed, [&](httplib::Request& req) {
+        // A request with neither Content-Length nor Transfer-Encoding has no body (RFC 9112 6.3); httplib
+        // would read one until the connection closes.
+        if (!req.has_header("Content-Length") && !req.has_header("Transfer-Encoding")) req.set_header("Content-Length", "0");
         stream.setHeaderDeadline(std::nullopt);
         connections_.setBusy(id, true);
       });

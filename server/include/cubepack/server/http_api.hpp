@@ -52,6 +52,7 @@ class HttpApi {
   void submitJob(const httplib::Request&, httplib::Response&, const PathParams&);
   void getJob(const httplib::Request&, httplib::Response&, const PathParams&);
   void cancelJob(const httplib::Request&, httplib::Response&, const PathParams&);
+  void resumeJob(const httplib::Request&, httplib::Response&, const PathParams&);
   void streamProgress(const httplib::Request&, httplib::Response&, const PathParams&);
   void listFiles(const httplib::Request&, httplib::Response&, const PathParams&);
   void getFile(const httplib::Request&, httplib::Response&, const PathParams&);

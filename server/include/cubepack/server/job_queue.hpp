@@ -52,6 +52,10 @@ class JobQueue {
   /// A queued job is cancelled at once; a running one is asked to stop at its next record.
   CancelResult cancel(const std::string& id);
 
+  enum class ResumeResult { Queued, Unknown, NotStopped, Done, QueueFull };
+  /// Queue a failed or cancelled job again: it goes on from its checkpoint (or starts over without one).
+  ResumeResult resume(const std::string& id);
+
   /// The latest progress of a running job (fresher than the store's copy).
   [[nodiscard]] std::optional<JobProgress> liveProgress(const std::string& id);
 

@@ -1,8 +1,15 @@
 #pragma once
 // The job records in SQLite (DATA/jobs.db), in write-ahead-log mode: every change is committed before the call
 // returns, so a server killed at any moment finds each job as it last was. Safe to call from any thread.
+//
+// When the disk is full, SQLite rolls the change back (the database stays as it was) and a new job cannot be
+// inserted (StoreFull). A status or progress change is kept in memory instead, shown by every read, and
+// written at the next write or retryPending() that finds room: the running server tells the truth, and a
+// server killed meanwhile finds the job as it last was written (a running job then goes on from its checkpoint).
 #include <filesystem>
+#include <map>
 #include <mutex>
+#include <stdexcept>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,6 +20,12 @@ struct sqlite3;
 
 namespace cubepack::server {
 
+/// The database could not be written: no space left on its device.
+class StoreFull : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class JobStore {
  public:
   /// Open (or create) the database; throws std::runtime_error naming the path and SQLite's reason.
@@ -21,6 +34,7 @@ class JobStore {
   JobStore(const JobStore&) = delete;
   JobStore& operator=(const JobStore&) = delete;
 
+  /// Throws StoreFull when the disk is full.
   void insert(const JobRecord& job);
   [[nodiscard]] std::optional<JobRecord> find(const std::string& id);
   /// Every job, newest first.
@@ -28,15 +42,37 @@ class JobStore {
   /// The jobs with this status, in submission order.
   [[nodiscard]] std::vector<JobRecord> withStatus(JobStatus status);
 
-  /// Status change; started_at is set on the first start, finished_at when `status` is a finished one.
+  /// Status change; started_at is set on the first start, finished_at when `status` is a finished one (and
+  /// cleared when the job is queued again). Kept in memory when the disk is full.
   void setStatus(const std::string& id, JobStatus status, const std::optional<std::string>& error = std::nullopt);
   void setProgress(const std::string& id, const JobProgress& progress);
 
+  /// Write the changes kept in memory, if there is room now; returns how many are still waiting.
+  std::size_t retryPending();
+  /// Changes kept in memory because the disk was full.
+  [[nodiscard]] std::size_t pending();
+
  private:
+  struct StatusChange {
+    JobStatus status;
+    std::optional<std::string> error;
+    std::string at;  ///< when it happened (ISO 8601 UTC)
+  };
+  struct Pending {
+    std::optional<StatusChange> status;
+    std::optional<JobProgress> progress;
+  };
   void execute(const char* sql);
+  void writeStatus(const std::string& id, const StatusChange& change);
+  void writeProgress(const std::string& id, const JobProgress& progress);
+  /// Write what is pending, oldest first, until the disk is full again (the mutex held).
+  void flushPending();
+  /// The record as the server knows it: the stored row with the pending changes on top.
+  void overlay(JobRecord& record) const;
 
   sqlite3* db_ = nullptr;
   std::mutex mutex_;
+  std::map<std::string, Pending> pending_;
 };
 
 }  // namespace cubepack::server
