@@ -72,8 +72,10 @@ inline fs::path freshFolder(const std::string& prefix) {
 /// One `cubepack serve` process. Its log (stderr) goes to DATA/../serve-N.log.
 class ServerProcess {
  public:
-  /// Start `cubepack serve --port 0 --data data ARGS` and wait for its "listening" line (or its exit).
-  ServerProcess(const fs::path& data, std::vector<std::string> args = {}, std::vector<std::string> env = {}) {
+  /// Start `cubepack serve --port 0 --data data ARGS` and wait for its "listening" line (or its exit), unless
+  /// `wait` is false.
+  ServerProcess(const fs::path& data, std::vector<std::string> args = {}, std::vector<std::string> env = {},
+                bool wait = true) {
     static int counter = 0;
     log_ = data.parent_path() / (data.filename().string() + "-serve-" + std::to_string(++counter) + ".log");
     std::vector<std::string> argv = {CUBEPACK_BINARY, "serve", "--port", "0", "--data", data.string()};
@@ -91,21 +93,26 @@ class ServerProcess {
       execv(raw[0], raw.data());
       _exit(127);
     }
+    if (wait) waitForListening();
+  }
+  /// Wait (up to a minute) for the "listening" line, or the process's exit; true when it listens.
+  bool waitForListening() {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (std::chrono::steady_clock::now() < deadline) {
       for (const auto& line : logLines())
         if (line.value("event", "") == "listening") {
           port_ = line.value("port", 0);
-          return;
+          return true;
         }
       int status = 0;
       if (waitpid(pid_, &status, WNOHANG) == pid_) {
         exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
         pid_ = -1;
-        return;
+        return false;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
+    return false;
   }
   ~ServerProcess() {
     if (pid_ > 0) {
@@ -117,6 +124,8 @@ class ServerProcess {
   ServerProcess& operator=(const ServerProcess&) = delete;
 
   int port() const { return port_; }
+  /// The log file (stderr) of this process.
+  const fs::path& logPath() const { return log_; }
   bool listening() const { return port_ > 0; }
   /// The exit code when the process ended on its own before listening.
   std::optional<int> exitCode() const { return exit_code_; }

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 
@@ -318,7 +319,10 @@ void writeFileAtomically(const std::filesystem::path& path, const std::function<
     H5::FileAccPropList access;
     // The core driver: the file lives in memory only (no backing store), grown 1 MiB at a time.
     if (H5Pset_fapl_core(access.getId(), 1 << 20, 0) < 0) throw std::runtime_error("cannot set up an HDF5 file in memory");
-    H5::H5File file(path.filename().string() + ".in-memory", H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
+    // A name of its own: HDF5 refuses to create a file of the name of one still open, in memory too.
+    static std::atomic<unsigned long> serial{0};
+    const std::string name = path.string() + ".in-memory-" + std::to_string(++serial);
+    H5::H5File file(name, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
     fill(file);
     file.flush(H5F_SCOPE_GLOBAL);
     const ssize_t size = H5Fget_file_image(file.getId(), nullptr, 0);

@@ -1,7 +1,9 @@
 #include "cubepack/server/run_server.hpp"
 
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <ifaddrs.h>
+#include <sys/file.h>
 #include <netinet/in.h>
 #include <unistd.h>
 #include <httplib.h>
@@ -95,6 +97,17 @@ int runServer(ServeOptions options) {
   try {
     const auto jobs_dir = options.data / "jobs";
     std::filesystem::create_directories(jobs_dir);
+    // One server per data folder: a second one would run the same queued jobs. The lock goes with the
+    // process, however it ends.
+    const auto lock_path = options.data / "lock";
+    const int lock = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (lock < 0 || ::flock(lock, LOCK_EX | LOCK_NB) != 0) {
+      log.write("refused", {{"data", options.data.string()},
+                            {"error", "another cubepack serve is using the data folder " + options.data.string() +
+                                          " (" + lock_path.string() + " is locked)"}});
+      if (lock >= 0) ::close(lock);
+      return kExitFailure;
+    }
     JobStore store(options.data / "jobs.db");
     ProgressHub hub;
     JobQueue queue(store, hub, log,
