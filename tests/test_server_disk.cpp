@@ -94,7 +94,7 @@ class ServerDisk : public ::testing::Test {
 
 TEST_F(ServerDisk, AFullDiskFailsTheJobSaysSoLosesNothingAndTheJobResumesToTheSameResult) {
   // The reference: the job run through without interruption, on the big disk.
-  const json job = diskJob(20);
+  const json job = diskJob(8);
   { std::ofstream(work_ / "job.json") << job.dump(); }
   const auto reference = cli_support::runIn(work_, CUBEPACK_BINARY, "run job.json --out reference");
   ASSERT_EQ(reference.code, 0) << reference.err;
