@@ -1,7 +1,7 @@
 // One job in detail: its live density chart from the progress stream, the loose and current density,
-// a cancel button while it may still run, and when it is done its images, summary charts and files.
+// a cancel button while it may still run, a resume button once it has failed or was cancelled, and when it is done its images, summary charts and files.
 
-import { ApiError, cancelJob } from './server_api.js';
+import { ApiError, cancelJob, resumeJob } from './server_api.js';
 import { DensityChart } from './density_chart.js';
 import { element } from './dom.js';
 import { downloadLink, resultImage } from './file_links.js';
@@ -39,6 +39,8 @@ export class JobView {
     this.badge = element('span');
     this.cancelButton = element('button', { type: 'button', className: 'danger', hidden: true,
       onclick: () => this.cancel() }, 'Cancel job');
+    this.resumeButton = element('button', { type: 'button', className: 'resume', hidden: true,
+      onclick: () => this.resume() }, 'Resume job');
     this.message = element('p', { className: 'job-message', role: 'status', 'aria-live': 'polite' });
     this.stats = element('dl', { className: 'stat-grid live-numbers' });
     this.chartBox = element('div', { className: 'density-chart', id: 'density-chart' });
@@ -46,7 +48,7 @@ export class JobView {
     container.replaceChildren(
       element('header', { className: 'job-header' },
         element('div', { className: 'job-title' }, this.title, this.badge),
-        this.cancelButton),
+        this.cancelButton, this.resumeButton),
       element('p', { className: 'job-id' }, 'id ', element('code', {}, id)),
       this.message,
       this.stats,
@@ -54,8 +56,15 @@ export class JobView {
         element('h3', { id: 'chart-heading' }, 'Packing density'),
         this.chartBox),
       this.outputs);
+    this.onConnection = onConnection;
+    this.follow();
+  }
+
+  /** Draws the job's records from the first, following them live until the job ends. */
+  follow() {
     this.chart = new DensityChart(this.chartBox, 'Packing density against simulated time, phases shaded');
-    this.stopStream = followProgress(`/api/jobs/${encodeURIComponent(id)}/progress`, {
+    this.latest = null;
+    this.stopStream = followProgress(`/api/jobs/${encodeURIComponent(this.id)}/progress`, {
       onRecord: (record) => {
         this.latest = record;
         this.chart.add(record);
@@ -69,7 +78,7 @@ export class JobView {
         }
       },
       onEnd: () => this.onChanged(),
-      onConnection,
+      onConnection: this.onConnection,
     });
   }
 
@@ -77,10 +86,13 @@ export class JobView {
   update(job) {
     // An answer sent before the job ended may arrive after one sent after: an ended job stays ended.
     if (this.job && !isActive(this.job.status) && isActive(job.status)) return;
+    // After a resume, an answer sent before it still shows the end the job had then.
+    if (this.staleFinishedAt && job.finished_at === this.staleFinishedAt) return;
     this.job = job;
     this.title.textContent = job.name || 'Job';
     this.badge.replaceChildren(statusBadge(job.status));
     this.cancelButton.hidden = !isActive(job.status);
+    this.resumeButton.hidden = job.status !== 'failed' && job.status !== 'cancelled';
     if (job.status === 'failed') this.message.textContent = `The job failed: ${job.error || 'no reason given'}`;
     else if (job.status === 'cancelled') this.message.textContent = 'The job was cancelled.';
     else if (job.status === 'queued') this.message.textContent = 'Waiting for a free worker.';
@@ -95,6 +107,7 @@ export class JobView {
     this.title.textContent = 'Job not found';
     this.message.textContent = 'The server knows no job with this id.';
     this.cancelButton.hidden = true;
+    this.resumeButton.hidden = true;
   }
 
   renderStats() {
@@ -171,6 +184,27 @@ export class JobView {
       else this.message.textContent = `Cancelling failed: ${error.message}`;
     } finally {
       this.cancelButton.disabled = false;
+      this.onChanged();
+    }
+  }
+
+  /** Queues the failed or cancelled job again; it goes on from its last checkpoint. */
+  async resume() {
+    this.resumeButton.disabled = true;
+    try {
+      const before = this.job;
+      const job = await resumeJob(this.id);
+      this.staleFinishedAt = before ? before.finished_at : null;
+      // The job runs again: its stream starts over from the first record.
+      if (this.stopStream) this.stopStream();
+      this.chart.destroy();
+      this.follow();
+      this.job = null;
+      this.update(job);
+    } catch (error) {
+      this.message.textContent = `Resuming failed: ${error.message}`;
+    } finally {
+      this.resumeButton.disabled = false;
       this.onChanged();
     }
   }

@@ -72,3 +72,4 @@ export const listJobs = () => request('GET', '/api/jobs');
 export const getJob = (id) => request('GET', `/api/jobs/${encodeURIComponent(id)}`);
 export const submitJob = (job) => request('POST', '/api/jobs', job);
 export const cancelJob = (id) => request('DELETE', `/api/jobs/${encodeURIComponent(id)}`);
+export const resumeJob = (id) => request('POST', `/api/jobs/${encodeURIComponent(id)}/resume`);

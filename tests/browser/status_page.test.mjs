@@ -232,6 +232,13 @@ async function main() {
   await page.waitForSelector('#job-view .badge-cancelled', { timeout: kJobFinish_ms });
   check(true, 'the cancel button stops a running job');
   check(await page.isHidden('#job-view button.danger'), 'the cancel button is gone once the job has ended');
+  // Resumed, the cancelled job runs again from its checkpoint; cancelled once more, it stops.
+  await page.click('#job-view button.resume');
+  await page.waitForSelector('#job-view .badge-running', { timeout: kJobFinish_ms });
+  check(await page.isHidden('#job-view button.resume'), 'the resume button queues the cancelled job again and it runs');
+  await page.click('#job-view button.danger');
+  await page.waitForSelector('#job-view .badge-cancelled', { timeout: kJobFinish_ms });
+  check(true, 'the resumed job is cancelled again');
   await page.goto(`${base}/#job=${created.id}`);
   await page.waitForSelector('#job-view .badge-done');
   await page.setViewportSize({ width: 400, height: 860 });
