@@ -1,8 +1,6 @@
 #include "cubepack/jobs/packing_job_runner.hpp"
 
-#include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <fstream>
 #include <optional>
 #include <stdexcept>
@@ -23,9 +21,8 @@ using Clock = std::chrono::steady_clock;
 
 void writeText(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path);
-  out << text;
-  out.close();  // the bytes reach the file here: a full disk shows now, not never
-  if (!out) throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
+  out << text << std::flush;  // a full disk shows here, not in the close that nobody checks
+  if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
 
@@ -116,13 +113,7 @@ PackingRunOutcome runPackingJob(const PackingJob& job, const nlohmann::json& job
       // Written aside and renamed, so a kill mid-write never leaves a torn loose.h5 for a resume to read.
       auto loose_tmp = loose_path;
       loose_tmp += ".tmp";
-      try {
-        writeResultFile(loose_tmp, loose_file, ResultAnalyses{std::nullopt, loose});
-      } catch (...) {
-        std::error_code ignored;
-        std::filesystem::remove(loose_tmp, ignored);
-        throw;
-      }
+      writeResultFile(loose_tmp, loose_file, ResultAnalyses{std::nullopt, loose});
       std::filesystem::rename(loose_tmp, loose_path);
     }
     if (snapshots.due(previous, record, packing.protocolState().vibration_start))
