@@ -21,9 +21,10 @@ namespace {
 using namespace server_support;
 
 /// A job of a few seconds that writes no snapshots during the vibration and small pictures.
-json diskJob(int cycles) {
+json diskJob(int cycles, int cubes = 30) {
   json job = smallJob();
   job["name"] = "disk";
+  job["particle"]["count"] = cubes;
   job["vibration"]["cycles"] = cycles;
   job["output"]["checkpoint_every"] = 0.05;
   job["output"]["snapshots_every_cycles"] = 0;
@@ -105,7 +106,7 @@ TEST_F(ServerDisk, AFullDiskFailsTheJobSaysSoLosesNothingAndTheJobResumesToTheSa
   auto c = server.client();
 
   // An earlier job, finished before the disk fills.
-  auto posted = c.Post("/api/jobs", diskJob(2).dump(), "application/json");
+  auto posted = c.Post("/api/jobs", diskJob(1, 20).dump(), "application/json");
   ASSERT_TRUE(posted);
   ASSERT_EQ(posted->status, 201) << posted->body;
   const std::string earlier = parseBody(posted).value("id", "");
