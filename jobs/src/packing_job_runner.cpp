@@ -21,7 +21,7 @@ using Clock = std::chrono::steady_clock;
 
 void writeText(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path);
-  out << text;
+  out << text << std::flush;  // a full disk shows here, not in the close that nobody checks
   if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
