@@ -249,7 +249,7 @@ TEST(Study, ExampleStudiesReadAndExpand) {
     EXPECT_GE(study.members.size(), 9u) << entry.path();
     ++studies;
   }
-  EXPECT_EQ(studies, 4);
+  EXPECT_EQ(studies, 5);
 }
 
 // ---- the command ----
