@@ -1,6 +1,7 @@
 # The job layer: a job file parsed and checked into a typed job, the runners that carry it through the engine
 # and write its outputs, and the names of those outputs. The CLI and the server both stand on it.
 add_library(cubepack_jobs
+  src/atomic_file.cpp
   src/job_config.cpp
   src/job_cost.cpp
   src/job_submission.cpp

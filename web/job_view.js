@@ -86,7 +86,9 @@ export class JobView {
   update(job) {
     // An answer sent before the job ended may arrive after one sent after: an ended job stays ended.
     if (this.job && !isActive(this.job.status) && isActive(job.status)) return;
-    // After a resume, an answer sent before it still shows the end the job had then.
+    // After a resume, an answer sent before it still shows the end the job had then; once an answer has shown
+    // the job active again, an end is its new one (finished_at has whole seconds: a quick cancel may share it).
+    if (isActive(job.status)) this.staleFinishedAt = null;
     if (this.staleFinishedAt && job.finished_at === this.staleFinishedAt) return;
     this.job = job;
     this.title.textContent = job.name || 'Job';
@@ -188,19 +190,20 @@ export class JobView {
     }
   }
 
-  /** Queues the failed or cancelled job again; it goes on from its last checkpoint. */
+  /** Queues the failed or cancelled job again: a failed one goes on from its last checkpoint, a cancelled one
+   *  (whose checkpoint went with the cancel) starts over. */
   async resume() {
     this.resumeButton.disabled = true;
     try {
       const before = this.job;
       const job = await resumeJob(this.id);
-      this.staleFinishedAt = before ? before.finished_at : null;
       // The job runs again: its stream starts over from the first record.
       if (this.stopStream) this.stopStream();
       this.chart.destroy();
       this.follow();
       this.job = null;
       this.update(job);
+      this.staleFinishedAt = before ? before.finished_at : null;
     } catch (error) {
       this.message.textContent = `Resuming failed: ${error.message}`;
     } finally {

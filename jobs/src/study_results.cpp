@@ -1,5 +1,7 @@
 #include "cubepack/jobs/study_results.hpp"
 
+#include "cubepack/jobs/atomic_file.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -46,17 +48,6 @@ std::string field(const std::string& text) {
 }
 
 nlohmann::ordered_json jsonNumber(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }
-
-void writeFile(const std::filesystem::path& path, const std::string& text) {
-  auto tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + path.string());
-  }
-  std::filesystem::rename(tmp, path);
-}
 
 }  // namespace
 
@@ -223,7 +214,7 @@ void writeMembersCsv(const std::filesystem::path& path, const StudyConfig& study
     for (const double q : r.quantities) text += "," + number(q);
     text += "," + field(r.error) + "\n";
   }
-  writeFile(path, text);
+  writeTextAtomically(path, text);
 }
 
 void writeSummaryCsv(const std::filesystem::path& path, const StudyConfig& study, const StudySummary& summary) {
@@ -240,7 +231,7 @@ void writeSummaryCsv(const std::filesystem::path& path, const StudyConfig& study
       text += "," + number(p.mean[k]) + "," + number(p.sd[k]) + "," + std::to_string(p.count[k]);
     text += "\n";
   }
-  writeFile(path, text);
+  writeTextAtomically(path, text);
 }
 
 nlohmann::ordered_json summaryJson(const StudyConfig& study, const StudySummary& summary) {

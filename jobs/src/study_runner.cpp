@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "cubepack/io/result_file.hpp"
+#include "cubepack/jobs/atomic_file.hpp"
 #include "cubepack/jobs/packing_job_runner.hpp"
 #include "cubepack/jobs/result_files.hpp"
 #include "cubepack/jobs/study_pictures.hpp"
@@ -21,17 +22,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
-
-void writeText(const std::filesystem::path& path, const std::string& text) {
-  auto tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + path.string());
-  }
-  std::filesystem::rename(tmp, path);
-}
 
 /// One pour shared by the members with the same pour document.
 struct Pour {
@@ -97,7 +87,7 @@ StudyRunOutcome runStudy(const StudyParse& study, const StudyRunOptions& options
     if (stored.is_discarded() || without(stored) != without(nlohmann::ordered_json::parse(study_json)))
       throw std::runtime_error(out.string() + " holds another study (its study.json differs); give another --out");
   } else {
-    writeText(study_path, study_json);
+    writeTextAtomically(study_path, study_json);
   }
 
   // Members with equal pour documents share one pour. The time step is part of it, so it is resolved here as the
@@ -181,7 +171,7 @@ StudyRunOutcome runStudy(const StudyParse& study, const StudyRunOptions& options
     writeMembersCsv(out / "members.csv", study.config, r);
     const StudySummary summary = summarizeStudy(study, r);
     writeSummaryCsv(out / "summary.csv", study.config, summary);
-    writeText(out / "summary.json", summaryJson(study.config, summary).dump(2) + "\n");
+    writeTextAtomically(out / "summary.json", summaryJson(study.config, summary).dump(2) + "\n");
   };
   {
     std::lock_guard lock(mutex);

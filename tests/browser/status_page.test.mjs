@@ -232,7 +232,8 @@ async function main() {
   await page.waitForSelector('#job-view .badge-cancelled', { timeout: kJobFinish_ms });
   check(true, 'the cancel button stops a running job');
   check(await page.isHidden('#job-view button.danger'), 'the cancel button is gone once the job has ended');
-  // Resumed, the cancelled job runs again from its checkpoint; cancelled once more, it stops.
+  // Resumed, the cancelled job runs again (from the start: a cancel removes the checkpoint); cancelled once
+  // more, within a second, it stops.
   await page.click('#job-view button.resume');
   await page.waitForSelector('#job-view .badge-running', { timeout: kJobFinish_ms });
   check(await page.isHidden('#job-view button.resume'), 'the resume button queues the cancelled job again and it runs');
