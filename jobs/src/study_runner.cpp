@@ -1,6 +1,7 @@
 #include "cubepack/jobs/study_runner.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
@@ -141,7 +142,7 @@ StudyRunOutcome runStudy(const StudyParse& study, const StudyRunOptions& options
   const auto started = Clock::now();
   double finished_wall = 0;  // wall time of the members finished in this run (s)
   int finished_here = 0;
-  bool stopped = false;
+  std::atomic<bool> stopped{false};
   auto rows = [&] {
     std::vector<MemberRow> r;
     for (const MemberTask& t : tasks) r.push_back(t.row);
@@ -179,13 +180,10 @@ StudyRunOutcome runStudy(const StudyParse& study, const StudyRunOptions& options
     report(nullptr);
   }
 
+  // Asked by every running job before each of its steps: no lock, just a flag.
   auto stopRequested = [&] {
-    if (options.stop_requested && options.stop_requested()) {
-      std::lock_guard lock(mutex);
-      stopped = true;
-    }
-    std::lock_guard lock(mutex);
-    return stopped;
+    if (!stopped && options.stop_requested && options.stop_requested()) stopped = true;
+    return stopped.load();
   };
 
   // A worker takes the first pour that waits, else the first member whose pour is done.
