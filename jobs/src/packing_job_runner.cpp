@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "cubepack/jobs/atomic_file.hpp"
 #include "cubepack/jobs/packing_snapshots.hpp"
 #include "cubepack/io/checkpoint_file.hpp"
 #include "cubepack/jobs/job_config.hpp"
@@ -18,22 +19,6 @@ namespace cubepack {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-void writeText(const std::filesystem::path& path, const std::string& text) {
-  std::ofstream out(path);
-  out << text << std::flush;  // a full disk shows here, not in the close that nobody checks
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-}
-
-// Written aside and renamed, so a kill mid-write never leaves a torn file for a resume to read.
-template <class Write>
-void writeAtomically(const std::filesystem::path& path, Write write) {
-  auto tmp = path;
-  tmp += ".tmp";
-  write(tmp);
-  std::filesystem::rename(tmp, path);
-}
-
 
 }  // namespace
 
@@ -97,7 +82,7 @@ PackingRunOutcome runPackingJob(const JobConfig& config, const PackingRunOptions
       throw std::runtime_error(options.pour_from->string() + " holds no state to go on from (not a pour's loose.h5)");
     if (pourDocument(nlohmann::json::parse(pour.job_json)) != pourDocument(document))
       throw std::runtime_error(options.pour_from->string() + " is the pour of a job with another pour");
-    writeText(options.out / result_file::kJob, job_json);
+    writeTextAtomically(options.out / result_file::kJob, job_json);
     ProtocolState protocol = pour.checkpoint->protocol;
     protocol.vibration_end = protocol.vibration_start + packing.job().vibration.duration();
     packing.restore(protocol, pour.checkpoint->dynamics);
@@ -106,12 +91,10 @@ PackingRunOutcome runPackingJob(const JobConfig& config, const PackingRunOptions
     ResultFile loose_file;
     loose_file.job_json = job_json;
     loose_file.snapshot = pour.snapshot;
-    writeAtomically(loose_path, [&](const std::filesystem::path& tmp) {
-      writeResultFile(tmp, loose_file, ResultAnalyses{std::nullopt, loose});
-    });
+    writeResultFile(loose_path, loose_file, ResultAnalyses{std::nullopt, loose});
     snapshots.write(pour.snapshot, series.back());  // the loose packing's snapshot, as a pour of its own writes it
   } else {
-    writeText(options.out / result_file::kJob, job_json);
+    writeTextAtomically(options.out / result_file::kJob, job_json);
     series.push_back(packing.probe());
   }
   SeriesCsvWriter csv(options.out / result_file::kSeries);
@@ -166,9 +149,7 @@ PackingRunOutcome runPackingJob(const JobConfig& config, const PackingRunOptions
         loose_file.checkpoint = Checkpoint{job_json, packing.protocolState(), packing.simulation().dynamicState(),
                                            series, runnerState()};
       loose = analysis::analyzePacking(snap, settings);
-      writeAtomically(loose_path, [&](const std::filesystem::path& tmp) {
-        writeResultFile(tmp, loose_file, ResultAnalyses{std::nullopt, loose});
-      });
+      writeResultFile(loose_path, loose_file, ResultAnalyses{std::nullopt, loose});  // atomic: a resume reads it
       if (options.pour_only) {
         csv.close();
         return {false, std::nullopt, true};
@@ -206,7 +187,7 @@ PackingRunOutcome runPackingJob(const JobConfig& config, const PackingRunOptions
   outcome.max_overlap_fraction_of_a = outcome.max_overlap / final_packing.length_scale;
   outcome.time_step = packing.job().simulation.time_step;
   outcome.settle_timed_out = packing.protocolState().settle_timed_out;
-  writeText(options.out / result_file::kSummary, summaryJson(config.name, outcome).dump(2) + "\n");
+  writeTextAtomically(options.out / result_file::kSummary, summaryJson(config.name, outcome).dump(2) + "\n");
 
   ResultFile result;
   result.job_json = job_json;
