@@ -28,13 +28,6 @@ std::string fixed(double v, const char* format = "%.4f") {
   return text;
 }
 
-int quantity(const std::string& name) {
-  const auto& names = memberQuantityNames();
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == name) return static_cast<int>(i);
-  return -1;
-}
-
 }  // namespace
 
 int studyCommand(const StudyCommandOptions& options, std::ostream& out, std::ostream& err, std::FILE* progress_out) {
@@ -75,7 +68,7 @@ int studyCommand(const StudyCommandOptions& options, std::ostream& out, std::ost
     const StudyRunOutcome outcome = runStudy(study, run);
     if (line_open) std::fprintf(progress_out, "\n");
     const StudyConfig& config = study.config;
-    const int loose = quantity("loose_density"), final_density = quantity("final_density"), p4 = quantity("p4");
+    const int loose = memberQuantity("loose_density"), final_density = memberQuantity("final_density"), p4 = memberQuantity("p4");
     out << "study " << config.name << ": " << outcome.rows.size() << " members";
     int failed = 0;
     for (const auto& r : outcome.rows) failed += r.status == MemberStatus::Failed;

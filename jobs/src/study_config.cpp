@@ -27,15 +27,6 @@ bool isFieldPath(const std::string& path) {
   return true;
 }
 
-std::string valueText(const json& value) {
-  if (value.is_number()) {
-    char text[40];
-    std::snprintf(text, sizeof text, "%.12g", value.get<double>());
-    return text;
-  }
-  if (value.is_string()) return value.get<std::string>();
-  return value.dump();
-}
 
 /// A member's folder name: the values said, characters a file name can hold.
 std::string safeName(const std::string& name) {
@@ -128,8 +119,8 @@ void readAxes(const ordered_json& j, StudyConfig& study, std::vector<ConfigError
     std::set<std::string> names;
     for (std::size_t i = 0; i < values.size(); ++i) {
       const json value = json::parse(values[i].dump());
-      if (!names.insert(valueText(value)).second)
-        errors.push_back({at + "[" + std::to_string(i) + "]", "value " + valueText(value) + " is given twice"});
+      if (!names.insert(studyValueText(value)).second)
+        errors.push_back({at + "[" + std::to_string(i) + "]", "value " + studyValueText(value) + " is given twice"});
       axis.values.push_back(value);
     }
     study.axes.push_back(std::move(axis));
@@ -137,6 +128,16 @@ void readAxes(const ordered_json& j, StudyConfig& study, std::vector<ConfigError
 }
 
 }  // namespace
+
+std::string studyValueText(const json& value) {
+  if (value.is_number()) {
+    char text[40];
+    std::snprintf(text, sizeof text, "%.12g", value.get<double>());
+    return text;
+  }
+  if (value.is_string()) return value.get<std::string>();
+  return value.dump();
+}
 
 std::string axisLabel(const StudyConfig& study, std::size_t axis) {
   auto last = [](const std::string& path) { return path.substr(path.rfind('.') + 1); };
@@ -218,7 +219,7 @@ StudyParse parseStudy(const ordered_json& j, const StudyLimits& limits) {
     for (std::size_t k = 0; k < study.axes.size(); ++k) {
       if (concerns(e.field, study.axes[k].field)) {
         mapped.field = "vary." + study.axes[k].field + "[" + std::to_string(point[k]) + "]";
-        mapped.message = e.message + " (" + study.axes[k].field + " = " + valueText(m.values[k]) + ")";
+        mapped.message = e.message + " (" + study.axes[k].field + " = " + studyValueText(m.values[k]) + ")";
       }
     }
     if (reported.insert({mapped.field, mapped.message}).second) errors.push_back(mapped);
@@ -235,7 +236,7 @@ StudyParse parseStudy(const ordered_json& j, const StudyLimits& limits) {
       for (std::size_t k = 0; k < study.axes.size(); ++k) {
         const json& value = study.axes[k].values[points[p][k]];
         m.values.push_back(value);
-        name += axisLabel(study, k) + "=" + valueText(value) + "_";
+        name += axisLabel(study, k) + "=" + studyValueText(value) + "_";
         if (!setField(job, study.axes[k].field, value)) {
           placed = false;
           report(m, points[p], {study.axes[k].field, "lies inside a field of the base job that is not an object"});

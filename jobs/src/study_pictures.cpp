@@ -11,22 +11,10 @@ namespace cubepack {
 
 namespace {
 
-int quantity(const std::string& name) {
-  const auto& names = memberQuantityNames();
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == name) return static_cast<int>(i);
-  return -1;
-}
-
 std::string fixed(double v, const char* format = "%.3f") {
   char text[32];
   std::snprintf(text, sizeof text, format, v);
   return text;
-}
-
-std::string valueText(const nlohmann::json& v) {
-  if (v.is_number()) return fixed(v.get<double>(), "%g");
-  return v.is_string() ? v.get<std::string>() : v.dump();
 }
 
 std::vector<render::ChartMarker> packingMarkers(const StudySummary& summary) {
@@ -48,7 +36,7 @@ std::vector<std::string> writeStudyPictures(const std::filesystem::path& folder,
                                             const std::vector<MemberRow>& rows, const StudySummary& summary) {
   std::vector<std::string> written;
   const StudyConfig& config = study.config;
-  const int loose = quantity("loose_density"), final_density = quantity("final_density");
+  const int loose = memberQuantity("loose_density"), final_density = memberQuantity("final_density");
 
   // Density against each numeric axis; one curve per combination of the other axes' values.
   for (std::size_t k = 0; k < config.axes.size(); ++k) {
@@ -59,7 +47,7 @@ std::vector<std::string> writeStudyPictures(const std::filesystem::path& folder,
     for (const StudyPoint& p : summary.points) {
       std::string others;
       for (std::size_t o = 0; o < config.axes.size(); ++o)
-        if (o != k) others += (others.empty() ? "" : ", ") + axisLabel(config, o) + " " + valueText(p.values[o]);
+        if (o != k) others += (others.empty() ? "" : ", ") + axisLabel(config, o) + " " + studyValueText(p.values[o]);
       curves[others].push_back(&p);
     }
     std::vector<render::ChartSeries> series;
@@ -97,7 +85,7 @@ std::vector<std::string> writeStudyPictures(const std::filesystem::path& folder,
                     {"p4", "p4_vs_density.png", "cubatic order P4 (-)"},
                     {"face_face", "face_face_vs_density.png", "face-face fraction of contacts (-)"}};
   for (const auto& st : structures) {
-    const int q = quantity(st.quantity);
+    const int q = memberQuantity(st.quantity);
     render::ChartSeries members;
     members.label = "members (final packing)";
     members.line = false;
@@ -120,7 +108,7 @@ std::vector<std::string> writeStudyPictures(const std::filesystem::path& folder,
       for (const MemberRow& r : rows) {
         if (r.status != MemberStatus::Done) continue;
         baseline.x.push_back(r.quantities[final_density]);
-        baseline.y.push_back(r.quantities[quantity("p4_random")]);
+        baseline.y.push_back(r.quantities[memberQuantity("p4_random")]);
       }
       series.push_back(baseline);
     }

@@ -2,6 +2,7 @@
 
 #include "cubepack/jobs/atomic_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -22,15 +23,6 @@ enum Quantity {
   kGain, kMeanCn, kP4, kS2, kFaceFace, kEdgeFace, kVertexFace, kBedHeight, kCubes, kP4Random,
   kTimeStep, kSimulatedTime, kWallTime, kQuantityCount
 };
-
-std::string valueText(const nlohmann::json& value) {
-  if (value.is_number()) {
-    char text[40];
-    std::snprintf(text, sizeof text, "%.12g", value.get<double>());
-    return text;
-  }
-  return value.is_string() ? value.get<std::string>() : value.dump();
-}
 
 std::string number(double v) {
   if (!std::isfinite(v)) return "";
@@ -72,6 +64,13 @@ const std::vector<std::string>& memberQuantityNames() {
   return names;
 }
 
+int memberQuantity(const std::string& name) {
+  const auto& names = memberQuantityNames();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) throw std::out_of_range("no member quantity is named " + name);
+  return static_cast<int>(it - names.begin());
+}
+
 double p4RandomLimit(int cubes) { return cubes > 0 ? kP4RandomBand * std::sqrt(4.0 / (21.0 * cubes)) : kNaN; }
 
 MemberRow pendingRow(const StudyMember& member, const std::string& pour, MemberStatus status, const std::string& error) {
@@ -79,7 +78,7 @@ MemberRow pendingRow(const StudyMember& member, const std::string& pour, MemberS
   row.index = member.index;
   row.point = member.point;
   row.name = member.name;
-  for (const auto& v : member.values) row.values.push_back(valueText(v));
+  for (const auto& v : member.values) row.values.push_back(studyValueText(v));
   row.seed = member.seed;
   row.pour = pour;
   row.status = status;
@@ -203,32 +202,32 @@ StudySummary summarizeStudy(const StudyParse& study, const std::vector<MemberRow
 
 void writeMembersCsv(const std::filesystem::path& path, const StudyConfig& study, const std::vector<MemberRow>& rows) {
   std::string text = "member,name";
-  for (std::size_t k = 0; k < study.axes.size(); ++k) text += "," + field(study.axes[k].field);
+  for (std::size_t k = 0; k < study.axes.size(); ++k) (text += ',') += field(study.axes[k].field);
   text += ",seed,pour,status";
-  for (const auto& q : memberQuantityNames()) text += "," + q;
+  for (const auto& q : memberQuantityNames()) (text += ',') += q;
   text += ",error\n";
   for (const MemberRow& r : rows) {
     text += std::to_string(r.index) + "," + field(r.name);
-    for (const auto& v : r.values) text += "," + field(v);
-    text += "," + std::to_string(r.seed) + "," + field(r.pour) + "," + memberStatusName(r.status);
-    for (const double q : r.quantities) text += "," + number(q);
-    text += "," + field(r.error) + "\n";
+    for (const auto& v : r.values) (text += ',') += field(v);
+    (text += ',') += std::to_string(r.seed) + "," + field(r.pour) + "," + memberStatusName(r.status);
+    for (const double q : r.quantities) (text += ',') += number(q);
+    (text += ',') += field(r.error) + "\n";
   }
   writeTextAtomically(path, text);
 }
 
 void writeSummaryCsv(const std::filesystem::path& path, const StudyConfig& study, const StudySummary& summary) {
   std::string text = "point";
-  for (const auto& axis : study.axes) text += "," + field(axis.field);
+  for (const auto& axis : study.axes) (text += ',') += field(axis.field);
   text += ",members";
-  for (const auto& q : memberQuantityNames()) text += "," + q + "_mean," + q + "_sd," + q + "_n";
+  for (const auto& q : memberQuantityNames()) (text += ',') += q + "_mean," + q + "_sd," + q + "_n";
   text += "\n";
   for (const StudyPoint& p : summary.points) {
     text += std::to_string(p.point);
-    for (const auto& v : p.values) text += "," + field(valueText(v));
-    text += "," + std::to_string(p.members);
+    for (const auto& v : p.values) (text += ',') += field(studyValueText(v));
+    (text += ',') += std::to_string(p.members);
     for (int k = 0; k < kQuantityCount; ++k)
-      text += "," + number(p.mean[k]) + "," + number(p.sd[k]) + "," + std::to_string(p.count[k]);
+      (text += ',') += number(p.mean[k]) + "," + number(p.sd[k]) + "," + std::to_string(p.count[k]);
     text += "\n";
   }
   writeTextAtomically(path, text);

@@ -65,6 +65,10 @@ struct StudyParse {
 /// The study with its defaults filled in (combine, the seed list), as study.json holds it.
 [[nodiscard]] nlohmann::ordered_json toJson(const StudyConfig& study);
 
+/// A varied value as member names, tables and pictures write it: a number with up to 12 significant digits
+/// ("0.06", "2.5"), a string as it is, anything else as JSON.
+[[nodiscard]] std::string studyValueText(const nlohmann::json& value);
+
 /// "gamma" for "vibration.gamma": the short name of an axis in member names, plots and tables (the whole
 /// path when two axes of the study share their last part).
 [[nodiscard]] std::string axisLabel(const StudyConfig& study, std::size_t axis);

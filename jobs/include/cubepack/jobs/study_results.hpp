@@ -24,6 +24,8 @@ enum class MemberStatus { Queued, Running, Done, Failed, Cancelled };
 /// envelope or whole_bed; fractions of the touching cube pairs; p4_random the cubatic order of as many
 /// randomly oriented cubes may show, see p4RandomLimit).
 [[nodiscard]] const std::vector<std::string>& memberQuantityNames();
+/// The index of quantity `name` in memberQuantityNames(); throws std::out_of_range for an unknown name.
+[[nodiscard]] int memberQuantity(const std::string& name);
 
 /// One member's row: who it is, how it went, and its quantities (NaN when it has none).
 struct MemberRow {
