@@ -13,6 +13,7 @@ add_library(cubepack_jobs
   src/summary_json.cpp
   src/study_config.cpp
   src/study_pictures.cpp
+  src/study_plan.cpp
   src/study_results.cpp
   src/study_runner.cpp
 )

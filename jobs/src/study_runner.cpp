@@ -5,7 +5,6 @@
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
-#include <map>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -15,6 +14,7 @@
 #include "cubepack/jobs/packing_job_runner.hpp"
 #include "cubepack/jobs/result_files.hpp"
 #include "cubepack/jobs/study_pictures.hpp"
+#include "cubepack/jobs/study_plan.hpp"
 
 namespace cubepack {
 
@@ -24,7 +24,7 @@ using Clock = std::chrono::steady_clock;
 
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
-/// One pour shared by the members with the same pour document.
+/// A pour of the plan as this run sees it.
 struct Pour {
   std::string name;
   const StudyMember* first = nullptr;   ///< whose job makes it
@@ -47,9 +47,6 @@ bool pourDone(const std::filesystem::path& folder) {
   return readResultFile(loose).checkpoint.has_value();
 }
 
-std::string pourName(const StudyMember& m, bool one_per_seed) {
-  return one_per_seed ? "seed=" + std::to_string(m.seed) : m.name;
-}
 
 }  // namespace
 
@@ -91,41 +88,24 @@ StudyRunOutcome runStudy(const StudyParse& study, const StudyRunOptions& options
     writeTextAtomically(study_path, study_json);
   }
 
-  // Members with equal pour documents share one pour. The time step is part of it, so it is resolved here as the
-  // job would resolve it.
-  std::map<std::string, int> pour_of;
+  const StudyPlan plan = planStudy(study, options.threads);
+  const std::vector<JobConfig>& jobs = plan.jobs;
   std::vector<Pour> pours;
-  std::vector<MemberTask> tasks;
-  std::vector<JobConfig> jobs;
-  for (const StudyMember& m : study.members) {
-    JobConfig job = m.job;
-    job.simulation().threads = options.threads;
-    const VibratedPacking probe(job.packing().job);
-    nlohmann::json document = toJson(job);
-    document["time_step"] = probe.job().simulation.time_step;
-    const std::string key = pourDocument(document).dump();
-    auto it = pour_of.find(key);
-    if (it == pour_of.end()) {
-      it = pour_of.emplace(key, static_cast<int>(pours.size())).first;
-      Pour p;
-      p.first = &m;
-      pours.push_back(p);
-    }
-    jobs.push_back(std::move(job));
-    MemberTask t;
-    t.member = &m;
-    t.pour = it->second;
-    t.folder = out / "members" / m.name;
-    tasks.push_back(std::move(t));
-  }
-  // Pours are named by their seed when each seed has one, as in a study of the vibration alone.
-  std::map<int, int> pours_per_seed;
-  for (const Pour& p : pours) ++pours_per_seed[p.first->seed];
-  const bool one_per_seed = std::all_of(pours_per_seed.begin(), pours_per_seed.end(), [](auto& e) { return e.second == 1; });
-  for (Pour& p : pours) {
-    p.name = pourName(*p.first, one_per_seed);
+  for (const StudyPour& planned : plan.pours) {
+    Pour p;
+    p.name = planned.name;
+    p.first = &study.members[planned.member];
     p.folder = out / "pours" / p.name;
     if (pourDone(p.folder)) p.state = Pour::State::Done;
+    pours.push_back(std::move(p));
+  }
+  std::vector<MemberTask> tasks;
+  for (const StudyMember& m : study.members) {
+    MemberTask t;
+    t.member = &m;
+    t.pour = plan.pour_of_member[m.index];
+    t.folder = out / "members" / m.name;
+    tasks.push_back(std::move(t));
   }
   for (MemberTask& t : tasks) {
     t.row = pendingRow(*t.member, pours[t.pour].name, MemberStatus::Queued);
