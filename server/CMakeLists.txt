@@ -23,6 +23,8 @@ add_library(cubepack_server
   src/progress_record_json.cpp
   src/run_server.cpp
   src/server_log.cpp
+  src/study_handlers.cpp
+  src/study_service.cpp
   src/utc_time.cpp
 )
 target_include_directories(cubepack_server PUBLIC include PRIVATE src)

@@ -113,7 +113,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadStudy{"base_field", [](ordered_json& s) { s["base"]["particle"]["count"] = 0; },
                  {"base.particle.count", "must lie in [1, 200000]"}},
         BadStudy{"too_many_members", [](ordered_json& s) { s["vary"]["vibration.gamma"] = {1, 2, 3, 4, 5}; },
-                 {"vary", "10 members (5 points x 2 seeds) are more than the limit of 8 (--max-members)"}},
+                 {"vary", "10 members (5 points x 2 seeds) are more than the limit of 8 (--max-study-members)"}},
         BadStudy{"member_over_job_limit", [](ordered_json& s) { s["vary"] = {{"particle.count", {50, 150}}}; },
                  {"vary.particle.count[1]",
                   "150 particles are more than this server's limit of 100 (--max-particles) (particle.count = 150)"}}),

@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   study->add_option("--threads,-t", study_options.threads, "OpenMP threads of each job (default 1)")
       ->check(CLI::Range(1, 1024));
+  study->add_option("--max-study-members", study_options.max_members, "Most members (jobs) of the study")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
 
   server::ServeOptions serve_options;
   auto* serve = addServeSubcommand(app, serve_options);

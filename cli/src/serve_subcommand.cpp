@@ -37,6 +37,9 @@ CLI::App* addServeSubcommand(CLI::App& app, server::ServeOptions& o) {
                     "Largest estimated compute of one job: surface spheres x expected time steps")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  serve->add_option("--max-study-members", o.max_study_members, "Most members (jobs) of one study")
+      ->check(CLI::Range(1, 100000))
+      ->capture_default_str();
   serve->add_option("--max-body", o.limits.max_body_bytes, "Largest request body (bytes)")
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30))
       ->capture_default_str();

@@ -32,6 +32,7 @@ std::string fixed(double v, const char* format = "%.4f") {
 
 int studyCommand(const StudyCommandOptions& options, std::ostream& out, std::ostream& err, std::FILE* progress_out) {
   StudyLimits limits;
+  limits.max_members = options.max_members;
   // On one's own machine only the study's size is limited; the jobs' limits are the server's.
   limits.job.max_particles = std::numeric_limits<int>::max();
   limits.job.max_simulated_time = std::numeric_limits<double>::infinity();

@@ -208,7 +208,7 @@ StudyParse parseStudy(const ordered_json& j, const StudyLimits& limits) {
   if (count > static_cast<std::size_t>(limits.max_members)) {
     errors.push_back({"vary", std::to_string(count) + " members (" + std::to_string(points.size()) + " points x " +
                                   std::to_string(study.seeds.size()) + " seeds) are more than the limit of " +
-                                  std::to_string(limits.max_members) + " (--max-members)"});
+                                  std::to_string(limits.max_members) + " (--max-study-members)"});
     return out;
   }
 

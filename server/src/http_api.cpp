@@ -351,6 +351,10 @@ const std::map<std::string, HttpApi::Handler, std::less<>>& HttpApi::handlers() 
       {"getJob", &HttpApi::getJob},         {"cancelJob", &HttpApi::cancelJob},
       {"resumeJob", &HttpApi::resumeJob},   {"streamProgress", &HttpApi::streamProgress}, {"listFiles", &HttpApi::listFiles},
       {"getFile", &HttpApi::getFile},
+      {"listStudies", &HttpApi::listStudies},   {"submitStudy", &HttpApi::submitStudy},
+      {"getStudy", &HttpApi::getStudy},         {"cancelStudy", &HttpApi::cancelStudy},
+      {"streamStudyProgress", &HttpApi::streamStudyProgress}, {"listStudyFiles", &HttpApi::listStudyFiles},
+      {"getStudyFile", &HttpApi::getStudyFile},
   };
   return table;
 }

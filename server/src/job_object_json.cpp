@@ -21,6 +21,16 @@ nlohmann::json readJsonFile(const std::filesystem::path& path) {
   return parsed.is_discarded() ? nlohmann::json(nullptr) : parsed;
 }
 
+nlohmann::json studyPartJson(const std::optional<StudyPart>& part) {
+  if (!part) return nullptr;
+  nlohmann::json out = {{"id", part->study_id},
+                        {"role", part->isPour() ? "pour" : "member"},
+                        {"name", part->name},
+                        {"url", "/api/studies/" + part->study_id}};
+  if (!part->isPour()) out["member"] = part->member;
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json jobFilesJson(const std::string& id, const std::filesystem::path& folder) {
@@ -70,6 +80,7 @@ nlohmann::json jobObjectJson(const JobRecord& job, const std::filesystem::path& 
           {"job", document.is_discarded() ? nlohmann::json(nullptr) : document},
           {"summary", summary},
           {"files", jobFilesJson(job.id, folder)},
+          {"study", studyPartJson(job.study)},
           {"links", {{"self", self}, {"progress", self + "/progress"}, {"files", self + "/files/"}}}};
 }
 

@@ -88,6 +88,7 @@ Recovery JobQueue::start() {
     for (const JobRecord& job : pending) {
       hub_.open(job.id);
       queue_.push_back(job.id);
+      if (job.study && job.study->after) after_[job.id] = *job.study->after;
     }
   }
   for (int i = 0; i < settings_.workers; ++i) threads_.emplace_back([this] { work(); });
@@ -107,6 +108,45 @@ JobQueue::SubmitResult JobQueue::submit(const JobRecord& job) {
   return SubmitResult::Accepted;
 }
 
+JobQueue::SubmitResult JobQueue::submitAll(const std::vector<JobRecord>& jobs, const std::function<void()>& store_them) {
+  {
+    std::lock_guard lock(mutex_);
+    if (stopping_ || queue_.size() + jobs.size() > settings_.max_queued) return SubmitResult::QueueFull;
+    store_them();  // throws StoreFull when the disk is full: nothing else has changed
+    for (const JobRecord& job : jobs) {
+      hub_.open(job.id);
+      queue_.push_back(job.id);
+      if (job.study && job.study->after) after_[job.id] = *job.study->after;
+    }
+  }
+  for (const JobRecord& job : jobs) log_.write("job", {{"id", job.id}, {"name", job.name}, {"status", "queued"}});
+  wake_.notify_all();
+  return SubmitResult::Accepted;
+}
+
+void JobQueue::changed(const std::string& id) {
+  if (settings_.on_change) settings_.on_change(id);
+}
+
+std::optional<std::string> JobQueue::nextReady(std::optional<std::string>& blocked_by) {
+  for (auto it = queue_.begin(); it != queue_.end(); ++it) {
+    const auto after = after_.find(*it);
+    if (after != after_.end()) {
+      const auto before = store_.find(after->second);
+      const bool waiting = before && !isFinished(before->status);
+      if (waiting) continue;
+      if (!before || before->status != JobStatus::Done)
+        blocked_by = "the job it starts from (" + after->second + ") " +
+                     (before ? std::string("ended ") + statusName(before->status) : std::string("is unknown"));
+    }
+    std::string id = *it;
+    queue_.erase(it);
+    after_.erase(id);
+    return id;
+  }
+  return std::nullopt;
+}
+
 JobQueue::CancelResult JobQueue::cancel(const std::string& id) {
   {
     std::lock_guard lock(mutex_);
@@ -117,6 +157,7 @@ JobQueue::CancelResult JobQueue::cancel(const std::string& id) {
     const auto it = std::find(queue_.begin(), queue_.end(), id);
     if (it != queue_.end()) {
       queue_.erase(it);
+      after_.erase(id);
       store_.setStatus(id, JobStatus::Cancelled);
     } else {
       const auto job = store_.find(id);
@@ -127,6 +168,7 @@ JobQueue::CancelResult JobQueue::cancel(const std::string& id) {
   }
   hub_.close(id, "cancelled");
   log_.write("job", {{"id", id}, {"status", "cancelled"}});
+  changed(id);
   return CancelResult::Cancelled;
 }
 
@@ -143,9 +185,11 @@ JobQueue::ResumeResult JobQueue::resume(const std::string& id) {
     store_.setStatus(id, JobStatus::Queued);
     hub_.open(id);
     queue_.push_back(id);
+    if (job->study && job->study->after) after_[id] = *job->study->after;
   }
   log_.write("job", {{"id", id}, {"status", "queued"}, {"resumed_by", "api"}});
-  wake_.notify_one();
+  changed(id);
+  wake_.notify_all();
   return ResumeResult::Queued;
 }
 
@@ -180,29 +224,43 @@ void JobQueue::shutdown() {
 void JobQueue::work() {
   for (;;) {
     std::string id;
+    std::optional<std::string> blocked_by;
     {
       std::unique_lock lock(mutex_);
-      while (!stopping_ && queue_.empty()) {
-        if (!wake_.wait_for(lock, kStoreRetryInterval, [&] { return stopping_ || !queue_.empty(); }) &&
-            store_.pending() > 0) {
+      std::optional<std::string> next;
+      while (!stopping_ && !(next = nextReady(blocked_by))) {
+        // Woken by a submission or by the end of a job (which may free one that waits for it).
+        if (wake_.wait_for(lock, kStoreRetryInterval) == std::cv_status::timeout && store_.pending() > 0) {
           lock.unlock();
           store_.retryPending();
           lock.lock();
         }
       }
-      if (stopping_) return;
-      id = queue_.front();
-      queue_.pop_front();
+      if (stopping_) {
+        if (next) queue_.push_front(*next);
+        return;
+      }
+      id = *next;
       running_[id] = std::make_shared<Running>();
     }
-    try {
-      runOne(id);
-    } catch (const std::exception& e) {
-      // A worker never ends with an error: the job is failed and the next one runs.
-      log_.write("error", {{"id", id}, {"error", e.what()}});
+    if (blocked_by) {
+      store_.setStatus(id, JobStatus::Failed, *blocked_by);
+      hub_.close(id, "failed");
+      log_.write("job", {{"id", id}, {"status", "failed"}, {"error", *blocked_by}});
+    } else {
+      try {
+        runOne(id);
+      } catch (const std::exception& e) {
+        // A worker never ends with an error: the job is failed and the next one runs.
+        log_.write("error", {{"id", id}, {"error", e.what()}});
+      }
     }
-    std::lock_guard lock(mutex_);
-    running_.erase(id);
+    {
+      std::lock_guard lock(mutex_);
+      running_.erase(id);
+    }
+    changed(id);
+    wake_.notify_all();
   }
 }
 
@@ -231,6 +289,7 @@ void JobQueue::runOne(const std::string& id) {
 
     store_.setStatus(id, JobStatus::Running);
     log_.write("job", {{"id", id}, {"status", "running"}, {"resume", resume}, {"threads", config.simulation().threads}});
+    changed(id);
     const auto channel = hub_.open(id);
     ProgressTracker tracker(config.packing().job);
     long seq = 0;
@@ -255,15 +314,23 @@ void JobQueue::runOne(const std::string& id) {
         last_saved = Clock::now();
       }
     };
+    // A study's pour stops at its loose packing; its members go on from there.
+    const auto& part = record->study;
+    run.pour_only = part && part->isPour();
+    if (part && part->after && !resume) run.pour_from = settings_.jobs_dir / *part->after / result_file::kLoose;
     run.stop_requested = [&] { return stopping_.load(); };
     run.cancel_requested = [&] { return state->cancel.load(); };
 
     const PackingRunOutcome outcome = runPackingJob(config, run);
     JobProgress final_progress = tracker.progress();
-    if (outcome.finished) {
+    if (outcome.finished || outcome.poured) {
       final_progress.fraction = 1;
-      const double loose = outcome.result->loose.density.solid;
-      if (std::isfinite(loose)) final_progress.loose_density = loose;
+      if (outcome.result) {
+        const double loose = outcome.result->loose.density.solid;
+        if (std::isfinite(loose)) final_progress.loose_density = loose;
+      } else if (final_progress.density) {
+        final_progress.loose_density = final_progress.density;  // a pour ends at its loose packing
+      }
       store_.setProgress(id, final_progress);
       store_.setStatus(id, JobStatus::Done);
       hub_.close(id, "done");

@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "cubepack/server/utc_time.hpp"
@@ -29,11 +30,31 @@ CREATE TABLE IF NOT EXISTS jobs (
   loose_density REAL,
   mean_cn REAL,
   records INTEGER NOT NULL DEFAULT 0
+);
+CREATE TABLE IF NOT EXISTS studies (
+  seq INTEGER PRIMARY KEY AUTOINCREMENT,
+  id TEXT UNIQUE NOT NULL,
+  name TEXT NOT NULL,
+  study TEXT NOT NULL,
+  created_at TEXT NOT NULL,
+  cancelled_at TEXT
+);
+CREATE TABLE IF NOT EXISTS study_events (
+  study_id TEXT NOT NULL,
+  seq INTEGER NOT NULL,
+  record TEXT NOT NULL,
+  PRIMARY KEY (study_id, seq)
 );)";
+
+// The columns that tie a job to its study, added to the jobs table of a database made before studies.
+constexpr const char* kStudyColumns[][2] = {
+    {"study_id", "TEXT"}, {"study_member", "INTEGER"}, {"study_part", "TEXT"}, {"after_job", "TEXT"}};
 
 constexpr const char* kColumns =
     "id, name, job, status, created_at, started_at, finished_at, error, phase, progress, time, density, "
-    "loose_density, mean_cn, records";
+    "loose_density, mean_cn, records, study_id, study_member, study_part, after_job";
+
+constexpr const char* kStudyRecordColumns = "id, name, study, created_at, cancelled_at";
 
 /// A prepared statement that finalizes itself.
 class Statement {
@@ -53,6 +74,10 @@ class Statement {
   }
   void bind(int i, double value) { sqlite3_bind_double(stmt_, i, value); }
   void bind(int i, long value) { sqlite3_bind_int64(stmt_, i, value); }
+  void bind(int i, const std::optional<long>& value) {
+    if (value) bind(i, *value);
+    else sqlite3_bind_null(stmt_, i);
+  }
   void bind(int i, const std::optional<double>& value) {
     if (value) bind(i, *value);
     else sqlite3_bind_null(stmt_, i);
@@ -104,7 +129,14 @@ JobRecord readRow(const Statement& s) {
   r.progress.loose_density = s.optionalNumber(12);
   r.progress.mean_cn = s.optionalNumber(13);
   r.progress.records = s.integer(14);
+  if (const auto study = s.optionalText(15)) {
+    r.study = StudyPart{*study, static_cast<int>(s.integer(16)), s.text(17), s.optionalText(18)};
+  }
   return r;
+}
+
+StudyRecord readStudyRow(const Statement& s) {
+  return StudyRecord{s.text(0), s.text(1), s.text(2), s.text(3), s.optionalText(4)};
 }
 
 }  // namespace
@@ -123,22 +155,40 @@ JobStore::JobStore(const std::filesystem::path& path) {
   execute("PRAGMA journal_mode=WAL;");
   execute("PRAGMA synchronous=NORMAL;");
   execute(kSchema);
+  addMissingColumns();
+}
+
+void JobStore::addMissingColumns() {
+  std::vector<std::string> present;
+  {
+    Statement s(db_, "PRAGMA table_info(jobs)");
+    while (s.step()) present.push_back(s.text(1));
+  }
+  for (const auto& [name, type] : kStudyColumns)
+    if (std::find(present.begin(), present.end(), name) == present.end())
+      execute(("ALTER TABLE jobs ADD COLUMN " + std::string(name) + " " + type + ";").c_str());
 }
 
 JobStore::~JobStore() { sqlite3_close(db_); }
 
 void JobStore::execute(const char* sql) {
   char* message = nullptr;
-  if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+  const int rc = sqlite3_exec(db_, sql, nullptr, nullptr, &message);
+  if (rc != SQLITE_OK) {
     const std::string reason = message ? message : "unknown error";
     sqlite3_free(message);
+    if (rc == SQLITE_FULL) throw StoreFull("jobs.db: " + reason);
     throw std::runtime_error("jobs.db: " + reason);
   }
 }
 
 void JobStore::insert(const JobRecord& job) {
   std::lock_guard lock(mutex_);
-  Statement s(db_, std::string("INSERT INTO jobs (") + kColumns + ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  insertRow(job);
+}
+
+void JobStore::insertRow(const JobRecord& job) {
+  Statement s(db_, std::string("INSERT INTO jobs (") + kColumns + ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   s.bind(1, job.id);
   s.bind(2, job.name);
   s.bind(3, job.job_json);
@@ -154,7 +204,85 @@ void JobStore::insert(const JobRecord& job) {
   s.bind(13, job.progress.loose_density);
   s.bind(14, job.progress.mean_cn);
   s.bind(15, job.progress.records);
+  const auto& part = job.study;
+  s.bind(16, part ? std::optional<std::string>(part->study_id) : std::nullopt);
+  s.bind(17, part ? std::optional<long>(part->member) : std::nullopt);
+  s.bind(18, part ? std::optional<std::string>(part->name) : std::nullopt);
+  s.bind(19, part ? part->after : std::nullopt);
   s.step();
+}
+
+void JobStore::insertStudy(const StudyRecord& study, const std::vector<JobRecord>& jobs) {
+  std::lock_guard lock(mutex_);
+  execute("BEGIN IMMEDIATE;");
+  try {
+    Statement s(db_, std::string("INSERT INTO studies (") + kStudyRecordColumns + ") VALUES (?,?,?,?,?)");
+    s.bind(1, study.id);
+    s.bind(2, study.name);
+    s.bind(3, study.study_json);
+    s.bind(4, study.created_at);
+    s.bind(5, study.cancelled_at);
+    s.step();
+    for (const JobRecord& job : jobs) insertRow(job);
+    execute("COMMIT;");
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK;", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+std::optional<StudyRecord> JobStore::findStudy(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, std::string("SELECT ") + kStudyRecordColumns + " FROM studies WHERE id = ?");
+  s.bind(1, id);
+  if (!s.step()) return std::nullopt;
+  return readStudyRow(s);
+}
+
+std::vector<StudyRecord> JobStore::allStudies() {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, std::string("SELECT ") + kStudyRecordColumns + " FROM studies ORDER BY seq DESC");
+  std::vector<StudyRecord> out;
+  while (s.step()) out.push_back(readStudyRow(s));
+  return out;
+}
+
+std::vector<JobRecord> JobStore::jobsOfStudy(const std::string& study_id) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, std::string("SELECT ") + kColumns + " FROM jobs WHERE study_id = ? ORDER BY seq");
+  s.bind(1, study_id);
+  std::vector<JobRecord> out;
+  while (s.step()) {
+    out.push_back(readRow(s));
+    overlay(out.back());
+  }
+  return out;
+}
+
+void JobStore::setStudyCancelled(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, "UPDATE studies SET cancelled_at = COALESCE(cancelled_at, ?) WHERE id = ?");
+  s.bind(1, utcNow());
+  s.bind(2, id);
+  s.step();
+}
+
+void JobStore::appendStudyEvent(const std::string& study_id, long seq, const std::string& record) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, "INSERT OR IGNORE INTO study_events (study_id, seq, record) VALUES (?,?,?)");
+  s.bind(1, study_id);
+  s.bind(2, seq);
+  s.bind(3, record);
+  s.step();
+}
+
+std::vector<std::string> JobStore::studyEvents(const std::string& study_id) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, "SELECT record FROM study_events WHERE study_id = ? ORDER BY seq");
+  s.bind(1, study_id);
+  std::vector<std::string> out;
+  while (s.step()) out.push_back(s.text(0));
+  return out;
 }
 
 std::optional<JobRecord> JobStore::find(const std::string& id) {

@@ -38,6 +38,49 @@ json schemas() {
         {"job", {{"type", "object"}, {"description", "the filled-in job"}}},
         {"summary", {{"type", "object"}, {"nullable", true}, {"description", "summary.json when done"}}},
         {"files", {{"type", "array"}, {"items", ref("File")}}},
+        {"study", {{"type", "object"},
+                   {"nullable", true},
+                   {"description", "the study the job is part of: one of its shared pours, or one of its members"},
+                   {"properties",
+                    {{"id", {{"type", "string"}, {"format", "uuid"}}},
+                     {"role", {{"type", "string"}, {"enum", {"pour", "member"}}}},
+                     {"member", {{"type", "integer"}, {"description", "index in the study's order (members only)"}}},
+                     {"name", {{"type", "string"}, {"description", "the member's name, e.g. gamma=2_seed=1, or the pour's"}}},
+                     {"url", {{"type", "string"}}}}}}},
+        {"links", {{"type", "object"},
+                   {"properties", {{"self", {{"type", "string"}}}, {"progress", {{"type", "string"}}},
+                                   {"files", {{"type", "string"}}}}}}}}}};
+  const json study_job = {{"type", "object"},
+                          {"properties",
+                           {{"name", {{"type", "string"}}},
+                            {"job", {{"type", "string"}, {"format", "uuid"}}},
+                            {"status", {{"type", "string"}}},
+                            {"url", {{"type", "string"}}},
+                            {"member", {{"type", "integer"}}},
+                            {"pour", {{"type", "string"}, {"description", "the id of the pour job it starts from"}}},
+                            {"error", {{"type", "string"}}}}}};
+  const json counts = {{"type", "object"},
+                       {"description", "members by status, and the pours"},
+                       {"properties",
+                        {{"members", {{"type", "integer"}}}, {"queued", {{"type", "integer"}}},
+                         {"running", {{"type", "integer"}}}, {"done", {{"type", "integer"}}},
+                         {"failed", {{"type", "integer"}}}, {"cancelled", {{"type", "integer"}}},
+                         {"pours", {{"type", "integer"}}}, {"pours_done", {{"type", "integer"}}}}}};
+  const json study_object = {
+      {"type", "object"},
+      {"properties",
+       {{"id", {{"type", "string"}, {"format", "uuid"}}},
+        {"name", {{"type", "string"}}},
+        {"status", {{"type", "string"}, {"enum", {"queued", "running", "done", "failed", "cancelled"}}}},
+        {"created_at", {{"type", "string"}, {"format", "date-time"}}},
+        {"cancelled_at", nullableString},
+        {"study", {{"type", "object"}, {"description", "the filled-in study, as study.json holds it"}}},
+        {"counts", counts},
+        {"pours", {{"type", "array"}, {"items", study_job}}},
+        {"members", {{"type", "array"}, {"items", study_job}}},
+        {"summary", {{"type", "object"}, {"nullable", true},
+                     {"description", "summary.json: each point's quantities over its seeds (mean, sd, n), RLP and RCP"}}},
+        {"files", {{"type", "array"}, {"items", ref("File")}}},
         {"links", {{"type", "object"},
                    {"properties", {{"self", {{"type", "string"}}}, {"progress", {{"type", "string"}}},
                                    {"files", {{"type", "string"}}}}}}}}}};
@@ -55,6 +98,24 @@ json schemas() {
        {{"type", "object"},
         {"properties", {{"name", {{"type", "string"}}}, {"size", {{"type", "integer"}}}, {"url", {{"type", "string"}}}}}}},
       {"Job", job_object},
+      {"Study", study_object},
+      {"StudyRecord",
+       {{"type", "object"},
+        {"properties",
+         {{"seq", {{"type", "integer"}}},
+          {"kind", {{"type", "string"}, {"enum", {"submitted", "pour", "member", "study"}},
+                    {"description", "study: the last record, when the study has ended"}}},
+          {"status", {{"type", "string"}}},
+          {"name", {{"type", "string"}}},
+          {"job", {{"type", "string"}, {"format", "uuid"}}},
+          {"member", {{"type", "integer"}}},
+          {"values", {{"type", "object"}, {"description", "the member's value of each varied field"}}},
+          {"seed", {{"type", "integer"}}},
+          {"result", {{"type", "object"}, {"description", "a done member's quantities, as members.csv's columns"}}},
+          {"error", {{"type", "string"}}},
+          {"counts", counts},
+          {"rlp", {{"type", "object"}, {"nullable", true}}},
+          {"rcp", {{"type", "object"}, {"nullable", true}}}}}}},
       {"ProgressRecord",
        {{"type", "object"},
         {"properties",
@@ -78,7 +139,11 @@ json idParameter() {
 /// The OpenAPI description of a path parameter of the route table.
 json pathParameter(const std::string& name) {
   if (name == "id") return idParameter();
-  json schema = name == "name" ? openapi::resultFileNameSchema() : json{{"type", "string"}};
+  json schema = name == "name"   ? openapi::resultFileNameSchema()
+                : name == "file" ? json{{"type", "string"},
+                                        {"pattern", "^(study\\.json|members\\.csv|summary\\.csv|summary\\.json|"
+                                                    "[A-Za-z0-9][A-Za-z0-9._-]*\\.png)$"}}
+                                 : json{{"type", "string"}};
   return {{"name", name}, {"in", "path"}, {"required", true}, {"schema", schema}};
 }
 

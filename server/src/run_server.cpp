@@ -110,8 +110,15 @@ int runServer(ServeOptions options) {
     }
     JobStore store(options.data / "jobs.db");
     ProgressHub hub;
-    JobQueue queue(store, hub, log,
-                   JobQueueSettings{jobs_dir, options.workers, cores, options.max_queued});
+    JobQueueSettings queue_settings{jobs_dir, options.workers, cores, options.max_queued, {}};
+    StudyService* study_news = nullptr;  // set below: the queue tells the study service of its jobs' changes
+    queue_settings.on_change = [&study_news](const std::string& id) {
+      if (study_news) study_news->jobChanged(id);
+    };
+    JobQueue queue(store, hub, log, queue_settings);
+    StudyService studies(store, queue, hub, log, StudyServiceSettings{options.data / "studies", jobs_dir});
+    studies.start();
+    study_news = &studies;
     const Recovery recovery = queue.start();
     log.write("recovered", {{"queued", recovery.queued},
                             {"resumed", recovery.resumed},
@@ -124,10 +131,11 @@ int runServer(ServeOptions options) {
     settings.web_dir = options.web;
     settings.token = options.token;
     settings.limits = options.limits;
+    settings.max_study_members = options.max_study_members;
     settings.allowed_hosts = hostNames(options);
     settings.allowed_origins = options.allow_origins;
     settings.connections = &http.connections();
-    HttpApi api(store, queue, hub, log, settings);
+    HttpApi api(store, queue, hub, studies, log, settings);
     api.install(http);
     int port = options.port;
     if (port == 0) port = http.bind_to_any_port(options.host);

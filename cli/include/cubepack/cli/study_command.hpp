@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "cubepack/cli/progress_meter.hpp"
+#include "cubepack/jobs/study_config.hpp"
 
 namespace cubepack {
 
@@ -15,6 +16,7 @@ struct StudyCommandOptions {
   bool resume = false;                         ///< continue the study in `out`
   int parallel = 0;                            ///< jobs at once; 0: one per core
   int threads = 1;                             ///< OpenMP threads per job
+  int max_members = StudyLimits{}.max_members;  ///< members the study may have
   ProgressMeter::Style progress = ProgressMeter::Style::Silent;
 };
 

@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <deque>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -26,6 +27,8 @@ struct JobQueueSettings {
   int workers = 1;                  ///< jobs run at once (-)
   int cores = 1;                    ///< cores the jobs share: workers x a job's threads never exceeds it (-)
   std::size_t max_queued = 100;     ///< jobs waiting, beyond which a submission is refused (-)
+  /// Called after each status change of a job (from the thread that made it, without the queue's lock).
+  std::function<void(const std::string& id)> on_change;
 };
 
 /// What the queue recovered from the store on start.
@@ -48,6 +51,9 @@ class JobQueue {
   enum class SubmitResult { Accepted, QueueFull };
   /// Store the job as queued and queue it, unless the queue is full.
   SubmitResult submit(const JobRecord& job);
+  /// Queue several jobs at once, all or none, after `store_them` has stored them (as queued) in one go. A job
+  /// whose study part names an `after` job waits for that one to be done (and fails if it ends otherwise).
+  SubmitResult submitAll(const std::vector<JobRecord>& jobs, const std::function<void()>& store_them);
 
   enum class CancelResult { Cancelled, Stopping, Finished, Unknown };
   /// A queued job is cancelled at once; a running one stops within a step, and its checkpoint is removed.
@@ -76,6 +82,10 @@ class JobQueue {
   };
   void work();
   void runOne(const std::string& id);
+  /// The first queued job that may start now (the mutex held); a job whose `after` job ended without being
+  /// done is taken too, and `blocked_by` says how that one ended.
+  std::optional<std::string> nextReady(std::optional<std::string>& blocked_by);
+  void changed(const std::string& id);
 
   JobStore& store_;
   ProgressHub& hub_;
@@ -84,6 +94,7 @@ class JobQueue {
   std::mutex mutex_;
   std::condition_variable wake_;
   std::deque<std::string> queue_;
+  std::map<std::string, std::string> after_;  ///< queued job -> the job it waits for
   std::map<std::string, std::shared_ptr<Running>> running_;
   std::atomic<bool> stopping_{false};
   std::vector<std::thread> threads_;

@@ -18,6 +18,24 @@ enum class JobStatus { Queued, Running, Done, Failed, Cancelled };
   return s == JobStatus::Done || s == JobStatus::Failed || s == JobStatus::Cancelled;
 }
 
+/// Where a job stands in a study: one of its shared pours, or one of its members.
+struct StudyPart {
+  std::string study_id;
+  int member = -1;                   ///< the member's index in the study's order; -1 for a pour
+  std::string name;                  ///< the member's name ("gamma=2_seed=1"), or the pour's ("seed=1")
+  std::optional<std::string> after;  ///< for a member, the id of the pour job whose loose packing it starts from
+  [[nodiscard]] bool isPour() const { return member < 0; }
+};
+
+/// What the server keeps of a study: its members are jobs (JobRecord::study names it).
+struct StudyRecord {
+  std::string id;                           ///< random UUID
+  std::string name;                         ///< the study's "name"
+  std::string study_json;                   ///< the filled-in study, JSON text (as study.json holds it)
+  std::string created_at;                   ///< ISO 8601 UTC
+  std::optional<std::string> cancelled_at;  ///< when a cancel was asked
+};
+
 struct JobRecord {
   std::string id;                          ///< random UUID
   std::string name;                        ///< the job's "name"
@@ -28,6 +46,7 @@ struct JobRecord {
   std::optional<std::string> finished_at;
   std::optional<std::string> error;        ///< why it failed
   JobProgress progress;
+  std::optional<StudyPart> study;          ///< when the job is part of a study
 };
 
 }  // namespace cubepack::server

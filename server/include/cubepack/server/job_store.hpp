@@ -1,6 +1,7 @@
 #pragma once
 // The job records in SQLite (DATA/jobs.db), in write-ahead-log mode: every change is committed before the call
-// returns, so a server killed at any moment finds each job as it last was. Safe to call from any thread.
+// returns, so a server killed at any moment finds each job as it last was. Studies are kept beside the jobs:
+// a study's record, its progress records, and its pours and members as jobs that name it. Safe to call from any thread.
 //
 // When the disk is full, SQLite rolls the change back (the database stays as it was) and a new job cannot be
 // inserted (StoreFull). A status or progress change is kept in memory instead, shown by every read, and
@@ -47,6 +48,20 @@ class JobStore {
   void setStatus(const std::string& id, JobStatus status, const std::optional<std::string>& error = std::nullopt);
   void setProgress(const std::string& id, const JobProgress& progress);
 
+  /// A study and its jobs (pours and members), all or nothing. Throws StoreFull when the disk is full.
+  void insertStudy(const StudyRecord& study, const std::vector<JobRecord>& jobs);
+  [[nodiscard]] std::optional<StudyRecord> findStudy(const std::string& id);
+  /// Every study, newest first.
+  [[nodiscard]] std::vector<StudyRecord> allStudies();
+  /// A study's jobs in submission order (its pours, then its members).
+  [[nodiscard]] std::vector<JobRecord> jobsOfStudy(const std::string& study_id);
+  /// Record that the study was cancelled (the first time only).
+  void setStudyCancelled(const std::string& id);
+  /// Record `seq` of a study's progress stream (kept once: a record already stored is left as it is).
+  void appendStudyEvent(const std::string& study_id, long seq, const std::string& record);
+  /// A study's progress records in order.
+  [[nodiscard]] std::vector<std::string> studyEvents(const std::string& study_id);
+
   /// Write the changes kept in memory, if there is room now; returns how many are still waiting.
   std::size_t retryPending();
   /// Changes kept in memory because the disk was full.
@@ -63,6 +78,8 @@ class JobStore {
     std::optional<JobProgress> progress;
   };
   void execute(const char* sql);
+  void addMissingColumns();
+  void insertRow(const JobRecord& job);  ///< the mutex held
   void writeStatus(const std::string& id, const StatusChange& change);
   void writeProgress(const std::string& id, const JobProgress& progress);
   /// Write what is pending, oldest first, until the disk is full again (the mutex held).

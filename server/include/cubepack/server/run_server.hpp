@@ -22,6 +22,7 @@ struct ServeOptions {
   std::optional<std::string> token;        ///< bearer token; default $CUBEPACK_TOKEN
   std::filesystem::path web;               ///< the page's folder; default the source tree's web/
   SubmissionLimits limits;
+  int max_study_members = 500;             ///< members of one study (-)
   std::vector<std::string> allow_hosts;    ///< Host names (or addresses) of this server besides loopback
   std::vector<std::string> allow_origins;  ///< origins whose pages may use the API (CORS); none by default
   ConnectionLimits connections;            ///< connections at once, per client, and their timeouts
