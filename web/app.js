@@ -1,19 +1,24 @@
-// The status page: polls the server for its jobs, shows the one named in the URL fragment (#job=<id>),
-// and says so while the server cannot be reached.
+// The status page: polls the server for its jobs and studies, shows the one named in the URL fragment
+// (#job=<id> or #study=<id>), and says so while the server cannot be reached.
 
-import { getJob, listJobs, onReachabilityChange } from './server_api.js';
+import { getJob, getStudy, listJobs, listStudies, onReachabilityChange } from './server_api.js';
 import { JobForm } from './job_form.js';
 import { JobList } from './job_list.js';
 import { JobView } from './job_view.js';
+import { StudyForm } from './study_form.js';
+import { StudyList } from './study_list.js';
+import { StudyView } from './study_view.js';
 
 const kPollInterval_ms = 2000;
 
 const banner = document.getElementById('connection-banner');
 const viewBox = document.getElementById('job-view');
 const list = new JobList(document.getElementById('job-list'));
+const studyList = new StudyList(document.getElementById('study-list'));
 const placeholder = viewBox.firstElementChild;
 let view = null;
 let jobs = [];
+let studies = [];
 let pollTimer = null;
 let streamConnected = true;
 let serverReachable = true;
@@ -30,52 +35,67 @@ onReachabilityChange((reachable) => {
   showConnection();
 });
 
-function selectedId() {
-  const match = /^#job=(.+)$/.exec(window.location.hash);
-  return match ? decodeURIComponent(match[1]) : null;
+/** What the URL fragment names: { kind: 'job' | 'study', id }, or null. */
+function selected() {
+  const match = /^#(job|study)=(.+)$/.exec(window.location.hash);
+  return match ? { kind: match[1], id: decodeURIComponent(match[2]) } : null;
+}
+
+function selectedId(kind) {
+  const chosen = selected();
+  return chosen && chosen.kind === kind ? chosen.id : null;
 }
 
 function showSelected({ focus = false } = {}) {
-  const id = selectedId();
-  if (view && view.id === id) return;
+  const chosen = selected();
+  if (view && chosen && view.id === chosen.id && view.kind === chosen.kind) return;
   if (view) view.destroy();
   view = null;
-  if (!id) {
+  if (!chosen) {
     viewBox.replaceChildren(placeholder);
     return;
   }
-  view = new JobView(viewBox, id, () => poll(), (connected) => {
+  const onConnection = (connected) => {
     streamConnected = connected;
     showConnection();
-  });
-  const known = jobs.find((job) => job.id === id);
+  };
+  view = chosen.kind === 'job'
+    ? new JobView(viewBox, chosen.id, () => poll(), onConnection)
+    : new StudyView(viewBox, chosen.id, () => poll(), onConnection);
+  view.kind = chosen.kind;
+  const known = (chosen.kind === 'job' ? jobs : studies).find((item) => item.id === chosen.id);
   if (known) view.update(known);
-  list.update(jobs, id);
+  list.update(jobs, selectedId('job'));
+  studyList.update(studies, selectedId('study'));
   if (focus) document.getElementById('job-heading').focus();
   refreshSelected();
 }
 
-/** The selected job may be missing from the list (another page's id); ask for it alone then. */
+/** The selected job or study may be missing from the list (another page's id); ask for it alone then. */
 async function refreshSelected() {
-  const id = selectedId();
-  if (!view || jobs.some((job) => job.id === id)) return;
+  const chosen = selected();
+  if (!view || !chosen) return;
+  const known = chosen.kind === 'job' ? jobs : studies;
+  if (known.some((item) => item.id === chosen.id)) return;
   try {
-    const job = await getJob(id);
-    if (view && view.id === id) view.update(job);
+    const item = chosen.kind === 'job' ? await getJob(chosen.id) : await getStudy(chosen.id);
+    if (view && view.id === chosen.id) view.update(item);
   } catch (error) {
-    if (error.status === 404 && view && view.id === id) view.showMissing();
+    if (error.status === 404 && view && view.id === chosen.id) view.showMissing();
   }
 }
 
 async function poll() {
   clearTimeout(pollTimer);
   try {
-    const answer = await listJobs();
-    jobs = Array.isArray(answer.jobs) ? answer.jobs : [];
-    const id = selectedId();
-    list.update(jobs, id);
-    const job = jobs.find((candidate) => candidate.id === id);
-    if (view && job) view.update(job);
+    const [jobAnswer, studyAnswer] = await Promise.all([listJobs(), listStudies()]);
+    jobs = Array.isArray(jobAnswer.jobs) ? jobAnswer.jobs : [];
+    studies = Array.isArray(studyAnswer.studies) ? studyAnswer.studies : [];
+    list.update(jobs, selectedId('job'));
+    studyList.update(studies, selectedId('study'));
+    const chosen = selected();
+    const item = chosen && (chosen.kind === 'job' ? jobs : studies).find((candidate) => candidate.id === chosen.id);
+    if (view && item) view.update(item);
     else refreshSelected();
   } catch {
     // Unreachable or refused: the banner says so, and the next poll tries again.
@@ -83,9 +103,15 @@ async function poll() {
   pollTimer = setTimeout(poll, kPollInterval_ms);
 }
 
-new JobForm(document.getElementById('job-form'), (job) => {
+const jobForm = new JobForm(document.getElementById('job-form'), (job) => {
   jobs = [job, ...jobs.filter((other) => other.id !== job.id)];
   window.location.hash = `job=${encodeURIComponent(job.id)}`;
+  poll();
+});
+
+new StudyForm(document.getElementById('study-form'), jobForm, (study) => {
+  studies = [study, ...studies.filter((other) => other.id !== study.id)];
+  window.location.hash = `study=${encodeURIComponent(study.id)}`;
   poll();
 });
 

@@ -73,3 +73,7 @@ export const getJob = (id) => request('GET', `/api/jobs/${encodeURIComponent(id)
 export const submitJob = (job) => request('POST', '/api/jobs', job);
 export const cancelJob = (id) => request('DELETE', `/api/jobs/${encodeURIComponent(id)}`);
 export const resumeJob = (id) => request('POST', `/api/jobs/${encodeURIComponent(id)}/resume`);
+export const listStudies = () => request('GET', '/api/studies');
+export const getStudy = (id) => request('GET', `/api/studies/${encodeURIComponent(id)}`);
+export const submitStudy = (study) => request('POST', '/api/studies', study);
+export const cancelStudy = (id) => request('DELETE', `/api/studies/${encodeURIComponent(id)}`);

@@ -386,6 +386,12 @@ std::optional<json> StudyService::studyJson(const std::string& id) {
   if (!record) return std::nullopt;
   const auto jobs = store_.jobsOfStudy(id);
   const json document = json::parse(record->study_json, nullptr, false);
+  // The axes in the study's order (the document's object keys lose it).
+  json axes = json::array();
+  const auto ordered = nlohmann::ordered_json::parse(record->study_json, nullptr, false);
+  if (ordered.is_object() && ordered.contains("vary") && ordered["vary"].is_object())
+    for (const auto& [field, values] : ordered["vary"].items())
+      axes.push_back({{"field", field}, {"values", json::parse(values.dump())}});
   json members = json::array(), pours = json::array();
   for (const JobRecord& job : jobs) {
     if (!job.study) continue;
@@ -408,6 +414,7 @@ std::optional<json> StudyService::studyJson(const std::string& id) {
               {"created_at", record->created_at},
               {"cancelled_at", record->cancelled_at ? json(*record->cancelled_at) : json(nullptr)},
               {"study", document.is_discarded() ? json(nullptr) : document},
+              {"axes", axes},
               {"counts", countsJson(jobs)},
               {"pours", pours},
               {"members", members},

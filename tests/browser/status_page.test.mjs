@@ -1,6 +1,7 @@
 // The status page in a real browser against a real server: Debian's Chromium, headless, driven by
 // playwright-core. Submits a tiny job through the form, watches the chart gain points and the job finish,
-// downloads a result file, checks that a bad value shows the server's message next to its field, that the
+// downloads a result file, runs a two-member study from the study form and sees its chart gain both points,
+// checks that a bad value shows the server's message next to its field, that the
 // page says so when the server is gone and recovers when it is back, and that the console stays clean.
 // A page of another origin (a second local HTTP server) tries to submit a job and read the job list: the
 // server refuses it, while its own page (with and without a token) works.
@@ -216,6 +217,45 @@ async function main() {
 
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: path.join(outputDir, 'done-1280.png'), fullPage: true });
+
+  // A two-member study of the tiny job (Γ = 2 and 4, one seed), from the study form: its chart gains both
+  // points, its members link to their jobs, and its pictures appear once it has ended.
+  await page.click('#study-form-box > summary');
+  await page.fill('#study-name', 'browser-study');
+  await page.selectOption('#study-axis1', 'vibration.gamma');
+  await page.fill('#study-values1', '2, 4');
+  await page.fill('#study-seeds', '1');
+  const [studyPosted] = await Promise.all([
+    page.waitForResponse((response) => response.url().endsWith('/api/studies') && response.request().method() === 'POST'),
+    page.click('.study-form button[type="submit"]'),
+  ]);
+  check(studyPosted.status() === 201, 'the server accepts the two-member study');
+  const study = await studyPosted.json();
+  await page.waitForFunction((id) => window.location.hash === `#study=${id}`, study.id);
+  await page.waitForSelector(`.study-table tr[data-study-id="${study.id}"]`);
+  check(true, 'the study appears in the study list');
+  await page.waitForSelector('#job-view .badge-done', { timeout: kJobFinish_ms });
+  check(true, 'the study view shows the study done');
+  // Final and loose density at each of the two values of Γ.
+  await page.waitForFunction(() => Number(document.querySelector('#study-chart')?.dataset.points) === 4, null,
+    { timeout: 10000 });
+  check(true, 'the study chart shows both points (final and loose density at Γ = 2 and 4)');
+  const memberLinks = page.locator('.member-table tbody tr th a');
+  check(await memberLinks.count() === 2, 'the study view lists its two members');
+  check(/\d\.\d{4}/.test(await page.textContent('.member-table tbody tr:first-child td[data-label="Final"]')),
+    'a member\'s final density is shown');
+  const firstMember = study.members[0].job;
+  check(await page.getAttribute('.member-table tbody tr:first-child th a', 'href') === `#job=${firstMember}`,
+    'a member links to its job view');
+  await page.waitForFunction(() => document.querySelector('img[data-file="density_vs_gamma.png"]')?.naturalWidth > 0,
+    null, { timeout: 10000 });
+  check(true, 'the study\'s density picture is shown');
+  check(await page.locator('#job-view .file-list a[download="members.csv"]').count() === 1, 'a download link for members.csv');
+  await page.locator('#job-panel').screenshot({ path: path.join(outputDir, 'study-1280.png') });
+  await page.click('.member-table tbody tr:first-child th a');
+  await page.waitForSelector('#job-view .badge-done');
+  check((await page.textContent('#job-heading')).includes('browser-study/gamma=2_seed=1'), 'the member\'s job view opens');
+  await page.click('#study-form-box > summary');  // folded again
 
   // A long job, cancelled with the keyboard from its view while it runs.
   await page.fill('[name="name"]', 'browser-cancel');
