@@ -10,6 +10,7 @@ add_library(cubepack_server
   src/content_type.cpp
   src/file_download.cpp
   src/http_api.cpp
+  src/job_estimate.cpp
   src/job_id.cpp
   src/job_object_json.cpp
   src/job_queue.cpp

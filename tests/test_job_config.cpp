@@ -6,6 +6,7 @@
 #include <functional>
 #include <limits>
 
+#include "cubepack/jobs/default_job.hpp"
 #include "cubepack/jobs/job_config.hpp"
 
 namespace cubepack {
@@ -330,6 +331,14 @@ TEST(JobConfig, ExampleJobsAreValid) {
     const auto parse = loadJobConfig(std::filesystem::path(CUBEPACK_SOURCE_DIR) / "examples" / name);
     EXPECT_TRUE(parse.ok()) << name << ": " << toString(parse.errors.front());
   }
+}
+
+TEST(JobConfig, BuiltInDefaultJobIsExamplesDefaultJson) {
+  const auto parse = loadJobConfig(std::filesystem::path(CUBEPACK_SOURCE_DIR) / "examples" / "default.json");
+  ASSERT_TRUE(parse.ok());
+  EXPECT_EQ(toJson(defaultJob()), toJson(parse.config));
+  EXPECT_EQ(defaultJob().name, "default");
+  EXPECT_TRUE(defaultJob().isPackingJob());
 }
 
 }  // namespace

@@ -81,6 +81,35 @@ TEST(JobLimits, MemoryAndComputeAreEstimatedAndLimited) {
   EXPECT_GT(measureThroughput(job.packing()), 1e5);
 }
 
+TEST(JobLimits, AssessmentWeighsEveryLimitWithTheJobsValue) {
+  const JobConfig job = tinyJob();
+  const JobAssessment within = assessJob(job.packing(), SubmissionLimits{});
+  ASSERT_TRUE(within.cost.has_value());
+  ASSERT_EQ(within.checks.size(), 5u);
+  const char* quantities[] = {"particles", "longest_simulated_time", "element_spheres", "memory_bytes", "sphere_steps"};
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_EQ(within.checks[i].quantity, quantities[i]);
+    EXPECT_FALSE(within.checks[i].refusal.has_value()) << quantities[i];
+  }
+  EXPECT_EQ(within.checks[0].value, 30);
+  EXPECT_EQ(within.checks[0].limit, 20000);
+  EXPECT_EQ(within.checks[1].value, 0.6 + 3 / 50.0 + 0.3);
+  EXPECT_EQ(within.checks[2].value, 240);
+  EXPECT_EQ(within.checks[3].value, within.cost->memory_bytes);
+  EXPECT_EQ(within.checks[4].value, within.cost->sphere_steps);
+  EXPECT_TRUE(within.refusals().empty());
+
+  // Over the particle count: nothing is inserted, so memory and compute are not weighed.
+  SubmissionLimits few;
+  few.max_particles = 10;
+  const JobAssessment over = assessJob(job.packing(), few);
+  EXPECT_FALSE(over.cost.has_value());
+  ASSERT_EQ(over.checks.size(), 3u);
+  ASSERT_EQ(over.refusals().size(), 1u);
+  EXPECT_EQ(over.refusals()[0].field, "particle.count");
+  EXPECT_EQ(over.refusals(), checkJobLimits(job.packing(), few));
+}
+
 TEST(JobStop, AStopBetweenRecordsResumesToTheSameEndAsAnUninterruptedRun) {
   const JobConfig job = tinyJob();
   const fs::path whole = folder("whole"), stopped = folder("stopped");

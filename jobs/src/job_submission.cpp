@@ -3,8 +3,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "cubepack/jobs/job_cost.hpp"
-
 namespace cubepack {
 
 namespace {
@@ -21,55 +19,78 @@ std::string seconds(double s) {
   return text;
 }
 
+/// A check of `value` against `limit`, refused with `field` and the message `why()` makes when over it.
+template <class Why>
+LimitCheck weigh(const char* quantity, const char* flag, double value, double limit, const char* field, Why why) {
+  LimitCheck check{quantity, flag, value, limit, std::nullopt};
+  if (!(value <= limit)) check.refusal = ConfigError{field, why()};
+  return check;
+}
+
 }  // namespace
 
-std::vector<ConfigError> checkJobLimits(const PackingJobConfig& config, const SubmissionLimits& limits) {
-  std::vector<ConfigError> errors;
+std::vector<ConfigError> JobAssessment::refusals() const {
+  std::vector<ConfigError> out;
+  for (const LimitCheck& check : checks)
+    if (check.refusal) out.push_back(*check.refusal);
+  return out;
+}
+
+JobAssessment assessJob(const PackingJobConfig& config, const SubmissionLimits& limits) {
+  JobAssessment out;
   const PackingJob& p = config.job;
-  if (p.count > limits.max_particles)
-    errors.push_back({"particle.count", std::to_string(p.count) + " particles are more than this server's limit of " +
-                                            std::to_string(limits.max_particles) + " (--max-particles)"});
+  out.checks.push_back(weigh("particles", "--max-particles", p.count, limits.max_particles, "particle.count", [&] {
+    return std::to_string(p.count) + " particles are more than this server's limit of " +
+           std::to_string(limits.max_particles) + " (--max-particles)";
+  }));
   const double vibration = p.vibration.duration();
   const double pour = p.pour.settle.max_time, relax = p.relax.max_time;
   const double total = pour + vibration + relax;
-  if (!(total <= limits.max_simulated_time)) {
-    // Name the part that contributes most, so the fix is obvious.
-    const char* field = vibration >= pour && vibration >= relax ? "vibration.cycles"
+  // Name the part that contributes most, so the fix is obvious.
+  const char* longest = vibration >= pour && vibration >= relax ? "vibration.cycles"
                         : pour >= relax                         ? "pour.max_time"
                                                                 : "relax.max_time";
-    errors.push_back({field, "the protocol may run " + seconds(total) +
-                                 " of simulated time (pour.max_time + vibration + relax.max_time), more than "
-                                 "this server's limit of " +
-                                 seconds(limits.max_simulated_time) + " (--max-simulated-time)"});
-  }
-  if (!errors.empty()) return errors;
+  out.checks.push_back(weigh("longest_simulated_time", "--max-simulated-time", total, limits.max_simulated_time, longest, [&] {
+    return "the protocol may run " + seconds(total) +
+           " of simulated time (pour.max_time + vibration + relax.max_time), more than this server's limit of " +
+           seconds(limits.max_simulated_time) + " (--max-simulated-time)";
+  }));
   // The cost: element spheres first (a count), then what needs the particles inserted (memory, steps).
   const ShapeSpec& particle = p.particle;
   const bool box = particle.type == ShapeSpec::Type::Cube || particle.type == ShapeSpec::Type::Cuboid;
-  const char* shape_field = box ? "particle.spheres_per_edge" : "particle.count";
   const double per_body = box ? std::pow(particle.spheres_per_edge, 3) : 1;  // at most n^3 for a lattice
-  if (per_body * p.count > static_cast<double>(limits.max_element_spheres)) {
-    errors.push_back({shape_field, number(per_body * p.count) + " element spheres (" + std::to_string(p.count) +
-                                       " particles) are more than this server's limit of " +
-                                       number(static_cast<double>(limits.max_element_spheres)) +
-                                       " (--max-element-spheres)"});
-    return errors;
-  }
+  const double spheres = per_body * p.count;
+  out.checks.push_back(weigh("element_spheres", "--max-element-spheres", spheres,
+                             static_cast<double>(limits.max_element_spheres),
+                             box ? "particle.spheres_per_edge" : "particle.count", [&] {
+                               return number(spheres) + " element spheres (" + std::to_string(p.count) +
+                                      " particles) are more than this server's limit of " +
+                                      number(static_cast<double>(limits.max_element_spheres)) +
+                                      " (--max-element-spheres)";
+                             }));
+  if (out.checks[0].refusal || out.checks[2].refusal) return out;
   const JobCost cost = estimateCost(config);
-  if (cost.memory_bytes > limits.max_memory_bytes)
-    errors.push_back({"particle.count", "the job needs about " + number(cost.memory_bytes / 1e9) +
-                                            " GB of memory, more than this server's limit of " +
-                                            number(limits.max_memory_bytes / 1e9) + " GB (--max-memory)"});
-  if (cost.sphere_steps > limits.max_sphere_steps)
-    errors.push_back({"vibration.cycles", "the job costs about " + number(cost.sphere_steps) + " sphere-steps (" +
-                                              number(static_cast<double>(cost.surface_spheres)) + " spheres x " +
-                                              number(cost.steps) + " steps of " + number(cost.time_step) +
-                                              " s), more than this server's limit of " + number(limits.max_sphere_steps) +
-                                              " (--max-sphere-steps)"});
-  return errors;
+  out.cost = cost;
+  out.checks.push_back(weigh("memory_bytes", "--max-memory", cost.memory_bytes, limits.max_memory_bytes, "particle.count", [&] {
+    return "the job needs about " + number(cost.memory_bytes / 1e9) + " GB of memory, more than this server's limit of " +
+           number(limits.max_memory_bytes / 1e9) + " GB (--max-memory)";
+  }));
+  out.checks.push_back(weigh("sphere_steps", "--max-sphere-steps", cost.sphere_steps, limits.max_sphere_steps,
+                             "vibration.cycles", [&] {
+                               return "the job costs about " + number(cost.sphere_steps) + " sphere-steps (" +
+                                      number(static_cast<double>(cost.surface_spheres)) + " spheres x " +
+                                      number(cost.steps) + " steps of " + number(cost.time_step) +
+                                      " s), more than this server's limit of " + number(limits.max_sphere_steps) +
+                                      " (--max-sphere-steps)";
+                             }));
+  return out;
 }
 
-Submission checkSubmission(std::string_view body, const SubmissionLimits& limits) {
+std::vector<ConfigError> checkJobLimits(const PackingJobConfig& config, const SubmissionLimits& limits) {
+  return assessJob(config, limits).refusals();
+}
+
+Submission parseSubmission(std::string_view body) {
   Submission out;
   JobParse parse = parseJobConfigText(body);
   if (!parse.ok()) {
@@ -80,9 +101,14 @@ Submission checkSubmission(std::string_view body, const SubmissionLimits& limits
     out.errors.push_back({"bodies", "the server runs vibrated-packing jobs only; run explicit-body jobs with cubepack run"});
     return out;
   }
-  out.errors = checkJobLimits(parse.config.packing(), limits);
   out.document = toJson(parse.config);
   out.config = std::move(parse.config);
+  return out;
+}
+
+Submission checkSubmission(std::string_view body, const SubmissionLimits& limits) {
+  Submission out = parseSubmission(body);
+  if (out.ok()) out.errors = checkJobLimits(out.config.packing(), limits);
   return out;
 }
 

@@ -1,5 +1,6 @@
 #include "cubepack/server/api_routes.hpp"
 
+#include "cubepack/server/job_estimate.hpp"
 #include "cubepack/server/openapi_document.hpp"
 
 namespace cubepack::server {
@@ -57,6 +58,11 @@ std::vector<ApiRoute> makeRoutes() {
       {"GET", "/api/openapi.json", "getOpenApi",
        {{"summary", "this document"},
         {"responses", {{"200", {{"description", "the OpenAPI document"}}}, {"401", unauthorized}}}}},
+      {"GET", "/api/defaults", "getDefaults",
+       {{"summary",
+         "the default job (examples/default.json, the job `make run` runs, built in) with every default written "
+         "out, as `cubepack validate` prints it: what a submit form starts from"},
+        {"responses", {{"200", jsonResponse("the filled-in default job", {{"type", "object"}})}, {"401", unauthorized}}}}},
       {"GET", "/api/jobs", "listJobs",
        {{"summary", "every job, newest first"},
         {"responses",
@@ -72,6 +78,16 @@ std::vector<ApiRoute> makeRoutes() {
           {"413", errorResponse("the body is larger than the server's limit")},
           {"503", errorResponse("the queue is full")},
           {"507", errorResponse("the server's disk is full: the job was not stored")}}}}},
+      {"POST", "/api/jobs/estimate", "estimateJob",
+       {{"summary",
+         "what a job would cost, and whether this server's limits would take it, without submitting it: the same "
+         "body and validation as POST /api/jobs; nothing is stored"},
+        {"requestBody", {{"required", true}, {"content", {{"application/json", {{"schema", {{"type", "object"}}}}}}}}},
+        {"responses",
+         {{"200", jsonResponse("the estimate; accepted is false when a limit would refuse the job", jobEstimateSchema())},
+          {"400", errorResponse("the job is invalid: the same fields and messages as cubepack validate")},
+          {"401", unauthorized},
+          {"413", errorResponse("the body is larger than the server's limit")}}}}},
       {"GET", "/api/jobs/{id}", "getJob",
        {{"summary", "a job: status, progress, summary when done, files"},
         {"responses", {{"200", jsonResponse("the job", ref("Job"))}, {"401", unauthorized}, {"404", not_found}}}}},

@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "cubepack/jobs/default_job.hpp"
 #include "cubepack/jobs/job_config.hpp"
 #include "cubepack/jobs/result_files.hpp"
 #include "cubepack/server/content_type.hpp"
@@ -66,6 +67,13 @@ void sendStaticFile(Response& res, const std::filesystem::path& path) {
   if (in.bad()) return sendError(res, 404, "no such file");
   res.status = 200;
   res.set_content(body, contentType(path.filename().string()));
+}
+
+/// A job that cannot be submitted: 400 with the first error, and all of them in validate's order.
+void sendJobErrors(Response& res, const std::vector<ConfigError>& errors) {
+  json list = json::array();
+  for (const auto& e : errors) list.push_back({{"field", e.field}, {"error", e.message}});
+  sendJson(res, 400, {{"error", errors.front().message}, {"field", errors.front().field}, {"errors", list}});
 }
 
 }  // namespace
@@ -259,13 +267,7 @@ void HttpApi::listJobs(const Request&, Response& res, const PathParams&) {
 
 void HttpApi::submitJob(const Request& req, Response& res, const PathParams&) {
   const Submission submission = checkSubmission(req.body, settings_.limits);
-  if (!submission.ok()) {
-    json errors = json::array();
-    for (const auto& e : submission.errors) errors.push_back({{"field", e.field}, {"error", e.message}});
-    return sendJson(res, 400, {{"error", submission.errors.front().message},
-                               {"field", submission.errors.front().field},
-                               {"errors", errors}});
-  }
+  if (!submission.ok()) return sendJobErrors(res, submission.errors);
   JobRecord job;
   job.id = newJobId();
   job.name = submission.config.name;
@@ -277,6 +279,18 @@ void HttpApi::submitJob(const Request& req, Response& res, const PathParams&) {
   const auto stored = store_.find(job.id);
   res.set_header("Location", "/api/jobs/" + job.id);
   sendJson(res, 201, jobObjectJson(stored ? *stored : job, settings_.jobs_dir / job.id));
+}
+
+void HttpApi::getDefaults(const Request&, Response& res, const PathParams&) { sendJson(res, 200, toJson(defaultJob())); }
+
+void HttpApi::estimateJob(const Request& req, Response& res, const PathParams&) {
+  const Submission submission = parseSubmission(req.body);
+  if (!submission.ok()) return sendJobErrors(res, submission.errors);
+  const PackingJobConfig& job = submission.config.packing();
+  const JobAssessment assessment = assessJob(job, settings_.limits);
+  // The throughput is measured on the job's shape only when the job is small enough to have been weighed whole.
+  const double rate = assessment.cost ? throughput_.of(job) : 0;
+  sendJson(res, 200, jobEstimateJson(submission.config, assessment, rate));
 }
 
 void HttpApi::getJob(const Request&, Response& res, const PathParams& params) {
@@ -348,6 +362,7 @@ const std::map<std::string, HttpApi::Handler, std::less<>>& HttpApi::handlers() 
   static const std::map<std::string, HttpApi::Handler, std::less<>> table = {
       {"getHealth", &HttpApi::getHealth},   {"getOpenApi", &HttpApi::getOpenApi},
       {"listJobs", &HttpApi::listJobs},     {"submitJob", &HttpApi::submitJob},
+      {"getDefaults", &HttpApi::getDefaults}, {"estimateJob", &HttpApi::estimateJob},
       {"getJob", &HttpApi::getJob},         {"cancelJob", &HttpApi::cancelJob},
       {"resumeJob", &HttpApi::resumeJob},   {"streamProgress", &HttpApi::streamProgress}, {"listFiles", &HttpApi::listFiles},
       {"getFile", &HttpApi::getFile},

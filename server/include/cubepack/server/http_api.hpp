@@ -11,6 +11,7 @@
 #include "cubepack/jobs/job_submission.hpp"
 #include "cubepack/server/api_routes.hpp"
 #include "cubepack/server/connection_registry.hpp"
+#include "cubepack/server/job_estimate.hpp"
 #include "cubepack/server/job_queue.hpp"
 #include "cubepack/server/job_store.hpp"
 #include "cubepack/server/progress_hub.hpp"
@@ -49,7 +50,9 @@ class HttpApi {
   void getHealth(const httplib::Request&, httplib::Response&, const PathParams&);
   void getOpenApi(const httplib::Request&, httplib::Response&, const PathParams&);
   void listJobs(const httplib::Request&, httplib::Response&, const PathParams&);
+  void getDefaults(const httplib::Request&, httplib::Response&, const PathParams&);
   void submitJob(const httplib::Request&, httplib::Response&, const PathParams&);
+  void estimateJob(const httplib::Request&, httplib::Response&, const PathParams&);
   void getJob(const httplib::Request&, httplib::Response&, const PathParams&);
   void cancelJob(const httplib::Request&, httplib::Response&, const PathParams&);
   void resumeJob(const httplib::Request&, httplib::Response&, const PathParams&);
@@ -69,6 +72,7 @@ class HttpApi {
   ProgressHub& hub_;
   ServerLog& log_;
   HttpApiSettings settings_;
+  ThroughputGauge throughput_;  ///< for the wall time of estimates
 };
 
 }  // namespace cubepack::server
