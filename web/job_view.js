@@ -1,22 +1,15 @@
 // One job in detail: its live density chart from the progress stream, the loose and current density,
-// a cancel button while it may still run, a resume button once it has failed or was cancelled, and when it is done its images, summary charts and files.
+// a cancel button while it may still run, a resume button once it has failed or was cancelled, and when it is done its images, summary charts and files:
+// every picture and file its file list names, so a new picture of the runner's appears without a change here.
 
 import { ApiError, cancelJob, resumeJob } from './server_api.js';
 import { DensityChart } from './density_chart.js';
 import { element } from './dom.js';
-import { downloadLink, resultImage } from './file_links.js';
+import { downloadLink, fileCaption, isImageFile, resultImage } from './file_links.js';
 import { formatBytes, formatDensity, formatNumber, formatTime } from './format.js';
 import { isActive, phaseLabel, progressBar, statusBadge } from './job_status.js';
 import { followProgress } from './progress_stream.js';
 import { renderSummary } from './summary_charts.js';
-
-/** The rendered images a job may have, in the order they are shown, with their captions. */
-const kImages = [
-  ['packing.png', 'The packing'],
-  ['packing_orientation.png', 'Coloured by orientation'],
-  ['packing_cn.png', 'Coloured by coordination number'],
-  ['density.png', 'Density against time'],
-];
 
 export class JobView {
   /**
@@ -140,15 +133,16 @@ export class JobView {
     this.freeSummary = null;
     const sections = [];
 
-    const byName = new Map(files.map((file) => [file.name, file]));
-    const images = kImages.filter(([name]) => byName.has(name));
+    // The pictures in the order the server lists them (the main ones first, then any others).
+    const images = files.filter((file) => isImageFile(file.name));
     if (images.length > 0 && !isActive(this.job.status)) {
       sections.push(element('section', { className: 'panel-section', 'aria-labelledby': 'images-heading' },
         element('h3', { id: 'images-heading' }, 'Images'),
-        element('div', { className: 'image-grid' }, images.map(([name, caption]) => {
+        element('div', { className: 'image-grid' }, images.map(({ name, url }) => {
+          const caption = fileCaption(name);
           return element('figure', { className: 'result-image' },
-            resultImage(byName.get(name).url, `${caption} (${name})`, name),
-            element('figcaption', {}, caption, ' · ', downloadLink(byName.get(name).url, name, 'download')));
+            resultImage(url, `${caption} (${name})`, name),
+            element('figcaption', {}, caption, ' · ', downloadLink(url, name, 'download')));
         }))));
     }
 
@@ -163,7 +157,8 @@ export class JobView {
       sections.push(element('section', { className: 'panel-section', 'aria-labelledby': 'files-heading' },
         element('h3', { id: 'files-heading' }, 'Files'),
         element('ul', { className: 'file-list' }, files.map((file) => element('li', {},
-          downloadLink(file.url, file.name),
+          element('span', { className: 'file-name' }, downloadLink(file.url, file.name),
+            element('span', { className: 'file-note' }, fileCaption(file.name))),
           element('span', { className: 'file-size' }, formatBytes(file.size)))))));
     }
 

@@ -73,3 +73,5 @@ export const getJob = (id) => request('GET', `/api/jobs/${encodeURIComponent(id)
 export const submitJob = (job) => request('POST', '/api/jobs', job);
 export const cancelJob = (id) => request('DELETE', `/api/jobs/${encodeURIComponent(id)}`);
 export const resumeJob = (id) => request('POST', `/api/jobs/${encodeURIComponent(id)}/resume`);
+export const getDefaults = () => request('GET', '/api/defaults');
+export const estimateJob = (job) => request('POST', '/api/jobs/estimate', job);

@@ -1,6 +1,8 @@
 // The status page in a real browser against a real server: Debian's Chromium, headless, driven by
-// playwright-core. Submits a tiny job through the form, watches the chart gain points and the job finish,
-// downloads a result file, checks that a bad value shows the server's message next to its field, that the
+// playwright-core. Checks that the form starts from the server's default job and shows the server's estimate
+// of the job as its fields change, submits a tiny job through the form, watches the chart gain points and the
+// job finish, shows the pictures its file list names (one the page has no caption for too), downloads a result
+// file, checks that a bad value shows the server's message next to its field, that the
 // page says so when the server is gone and recovers when it is back, and that the console stays clean.
 // A page of another origin (a second local HTTP server) tries to submit a job and read the job list: the
 // server refuses it, while its own page (with and without a token) works.
@@ -129,13 +131,54 @@ async function main() {
   const consoleErrors = [];
   let expectingErrors = false;  // while the server is deliberately down, refused requests are the point
   page.on('console', (message) => {
-    if (message.type() === 'error' && !expectingErrors) consoleErrors.push(message.text());
+    // Chromium logs every 4xx answer to the console: an estimate of a job being typed in may be a 400 (the
+    // form shows its message), which is no error of the page's.
+    const estimate400 = message.text().includes('status of 400') && message.location().url.endsWith('/api/jobs/estimate');
+    if (message.type() === 'error' && !expectingErrors && !estimate400) consoleErrors.push(message.text());
   });
   page.on('pageerror', (error) => consoleErrors.push(`uncaught: ${error.message}`));
 
   await page.goto(base + '/');
   await page.waitForSelector('form.job-form');
-  check(await page.inputValue('[name="particle.count"]') === '400', 'the form is prefilled with the default job');
+  // The form starts from the server's default job.
+  const defaults = await (await page.request.get(`${base}/api/defaults`)).json();
+  await page.waitForFunction(() => document.querySelector('[name="particle.count"]').value !== '');
+  const prefilled = {
+    name: defaults.name, 'particle.count': defaults.particle.count, 'particle.side': defaults.particle.side,
+    'particle.spheres_per_edge': defaults.particle.spheres_per_edge,
+    'material.sliding_friction': defaults.material.sliding_friction, 'container.width': defaults.container.width,
+    'vibration.frequency': defaults.vibration.frequency, 'vibration.gamma': defaults.vibration.gamma,
+    'vibration.cycles': defaults.vibration.cycles,
+  };
+  for (const [name, value] of Object.entries(prefilled)) {
+    check(await page.inputValue(`[name="${name}"]`) === String(value), `the form's ${name} is the default job's (${value})`);
+  }
+  check(defaults.particle.count === 400, 'the default job is examples/default.json (400 cubes)');
+
+  // The estimate of the default job, and how it follows the particle count.
+  const estimateNumber = (key) => page.textContent(`.estimate [data-estimate="${key}"] dd`);
+  await page.waitForSelector('.estimate[data-state="accepted"]');
+  const spheres = (count) => (count * defaults.particle.spheres_per_edge ** 3).toLocaleString('en');
+  check(await estimateNumber('element-spheres') === spheres(400), `the estimate shows ${spheres(400)} element spheres`);
+  check(/\d/.test(await estimateNumber('memory')) && /about \d/.test(await estimateNumber('wall-time')),
+    `the estimate shows the memory (${await estimateNumber('memory')}) and wall time (${await estimateNumber('wall-time')})`);
+  check((await page.textContent('.estimate-verdict')).includes('Within this server’s limits'), 'the default job is within the limits');
+  const memoryBefore = await estimateNumber('memory');
+  await page.fill('[name="particle.count"]', '800');
+  await page.waitForFunction((text) => document.querySelector('.estimate [data-estimate="element-spheres"] dd')?.textContent === text
+    && document.querySelector('.estimate').dataset.state === 'accepted', spheres(800));
+  check(await estimateNumber('memory') !== memoryBefore,
+    `with 800 cubes the estimate changes (${spheres(800)} element spheres, ${memoryBefore} → ${await estimateNumber('memory')})`);
+  await page.fill('[name="particle.count"]', '50000');
+  await page.waitForSelector('.estimate[data-state="refused"]');
+  const refusal = await page.textContent('.estimate-verdict');
+  check(refusal.includes('would refuse') && refusal.includes('--max-particles'),
+    `with 50000 cubes the form says the server would refuse the job ("${refusal.trim()}")`);
+  await page.locator('.form-panel').screenshot({ path: path.join(outputDir, 'estimate-refused-1280.png') });
+  await page.click('button:text("Reset to defaults")');
+  await page.waitForFunction((text) => document.querySelector('.estimate [data-estimate="element-spheres"] dd')?.textContent === text
+    && document.querySelector('.estimate').dataset.state === 'accepted', spheres(400));
+  check(await page.inputValue('[name="particle.count"]') === '400', 'Reset to defaults puts the default job back, and its estimate');
 
   // A bad value: the server's own message appears next to that field.
   await page.fill('[name="particle.count"]', '0');
@@ -216,6 +259,30 @@ async function main() {
 
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: path.join(outputDir, 'done-1280.png'), fullPage: true });
+
+  // The pictures are those the file list names: each has its caption; one the page knows nothing of (as a
+  // newer runner might list it) appears too, captioned from its name.
+  for (const name of fileNames.filter((name) => name.endsWith('.png'))) {
+    check(await page.locator(`.result-image img[data-file="${name}"]`).count() === 1, `the view shows the listed picture ${name}`);
+  }
+  if (fileNames.includes('packing.png')) {
+    check((await page.textContent('.result-image:has(img[data-file="packing.png"]) figcaption')).startsWith('The packing'),
+      'packing.png has its caption');
+    const extra = { ...done.files.find((file) => file.name === 'packing.png'), name: 'packing_contact_network.png' };
+    const addExtra = async (route) => {
+      const answer = await route.fetch();
+      const body = await answer.json();
+      for (const job of body.jobs || [body]) if (job.id === created.id) job.files = [...job.files, extra];
+      await route.fulfill({ response: answer, json: body });
+    };
+    const listed = (url) => url.pathname === '/api/jobs' || url.pathname === `/api/jobs/${created.id}`;
+    await page.route(listed, addExtra);
+    await page.waitForSelector('.result-image img[data-file="packing_contact_network.png"]', { timeout: 10000 });
+    check((await page.textContent('.result-image:has(img[data-file="packing_contact_network.png"]) figcaption'))
+      .startsWith('Packing contact network'), 'a picture the page has no caption for is shown, captioned from its name');
+    await page.unroute(listed, addExtra);
+    await page.waitForSelector('.result-image img[data-file="packing_contact_network.png"]', { state: 'detached', timeout: 10000 });
+  }
 
   // A long job, cancelled with the keyboard from its view while it runs.
   await page.fill('[name="name"]', 'browser-cancel');
