@@ -77,3 +77,5 @@ export const listStudies = () => request('GET', '/api/studies');
 export const getStudy = (id) => request('GET', `/api/studies/${encodeURIComponent(id)}`);
 export const submitStudy = (study) => request('POST', '/api/studies', study);
 export const cancelStudy = (id) => request('DELETE', `/api/studies/${encodeURIComponent(id)}`);
+export const getDefaults = () => request('GET', '/api/defaults');
+export const estimateJob = (job) => request('POST', '/api/jobs/estimate', job);

@@ -79,8 +79,9 @@ export class StudyForm {
 
   /** The study JSON, or null after marking what is not filled in right. */
   buildStudy() {
-    const base = this.jobForm.buildJob();
-    if (!base) {
+    const { job: base, problems } = this.jobForm.buildJob();
+    if (problems.length > 0) {
+      for (const { path, message } of problems) this.jobForm.showFieldError(path, message);
       this.showGeneralError('The base job in the job form has fields to mend first.');
       return null;
     }
