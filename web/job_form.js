@@ -6,6 +6,8 @@
 
 import { ApiError, estimateJob, getDefaults, onReachabilityChange, submitJob } from './server_api.js';
 import { element } from './dom.js';
+import { FormErrors, errorList } from './form_errors.js';
+import { deletePath, getPath, setPath } from './job_paths.js';
 import { formatBytes, formatDuration, formatNumber } from './format.js';
 
 // How long the fields must rest before the estimate is asked for again.
@@ -73,6 +75,7 @@ export class JobForm {
     this.estimateAsked = 0;     // the number of the latest estimate asked for: older answers are dropped
     this.form = element('form', { className: 'job-form', novalidate: true, 'aria-labelledby': 'submit-heading' });
     this.generalError = element('p', { className: 'form-error', role: 'alert', hidden: true });
+    this.errors = new FormErrors(this.form, this.generalError);
     this.status = element('p', { className: 'form-status', role: 'status', 'aria-live': 'polite' });
     for (const group of kFieldGroups) {
       this.form.append(element('fieldset', {}, element('legend', {}, group.legend), group.fields.map(fieldRow)));
@@ -246,36 +249,21 @@ export class JobForm {
 
   /** Shows `message` under the input for `path` (or the nearest enclosing field shown); false if none. */
   showFieldError(path, message) {
-    for (let candidate = path || ''; candidate; candidate = candidate.slice(0, Math.max(0, candidate.lastIndexOf('.')))) {
-      const input = this.form.elements[candidate];
-      if (!input || input.disabled) continue;
-      const note = this.form.querySelector(`[data-error-for="${candidate}"]`);
-      note.textContent = note.textContent ? `${note.textContent}; ${message}` : message;
-      note.hidden = false;
-      input.setAttribute('aria-invalid', 'true');
-      return true;
-    }
+    for (let candidate = path || ''; candidate; candidate = candidate.slice(0, Math.max(0, candidate.lastIndexOf('.'))))
+      if (this.errors.mark(candidate, message)) return true;
     return false;
   }
 
   showGeneralError(message) {
-    this.generalError.textContent = this.generalError.textContent ? `${this.generalError.textContent} ${message}` : message;
-    this.generalError.hidden = false;
+    this.errors.showGeneral(message);
   }
 
   focusFirstError() {
-    const invalid = this.form.querySelector('[aria-invalid="true"]');
-    if (invalid) invalid.focus();
+    this.errors.focusFirst();
   }
 
   clearErrors() {
-    for (const note of this.form.querySelectorAll('[data-error-for]')) {
-      note.textContent = '';
-      note.hidden = true;
-    }
-    for (const input of this.form.querySelectorAll('[aria-invalid]')) input.removeAttribute('aria-invalid');
-    this.generalError.textContent = '';
-    this.generalError.hidden = true;
+    this.errors.clear();
   }
 }
 
@@ -345,12 +333,6 @@ class EstimatePanel {
   }
 }
 
-/** The errors of an error answer: its list, or its one error. */
-function errorList(body, fallback = 'the server refused the job') {
-  return Array.isArray(body.errors) && body.errors.length > 0
-    ? body.errors
-    : [{ field: body.field, error: body.error || fallback }];
-}
 
 /** The label of the form's field at `path` ("Number of cubes (particle.count)"), or the path itself. */
 function fieldLabel(path) {
@@ -409,21 +391,4 @@ function fieldRow(field) {
   const error = element('p', { className: 'field-error', id: errorId, hidden: true, dataset: { errorFor: field.path } });
   return element('div', { className: `field field-${field.kind}`, dataset: { row: field.path } },
     field.kind === 'checkbox' ? [input, label] : [label, input], error);
-}
-
-function getPath(source, path) {
-  return path.split('.').reduce((node, key) => (node == null ? undefined : node[key]), source);
-}
-
-function deletePath(target, path) {
-  const keys = path.split('.');
-  const parent = keys.length > 1 ? getPath(target, keys.slice(0, -1).join('.')) : target;
-  if (parent && typeof parent === 'object') delete parent[keys[keys.length - 1]];
-}
-
-function setPath(target, path, value) {
-  const keys = path.split('.');
-  let node = target;
-  for (const key of keys.slice(0, -1)) node = node[key] ??= {};
-  node[keys[keys.length - 1]] = value;
 }

@@ -4,6 +4,8 @@
 
 import { ApiError, submitStudy } from './server_api.js';
 import { element } from './dom.js';
+import { FormErrors, errorList } from './form_errors.js';
+import { deletePath } from './job_paths.js';
 
 /** The fields a study usually varies, with how they read. */
 const kAxisFields = [
@@ -42,6 +44,7 @@ export class StudyForm {
 
     this.form = element('form', { className: 'job-form study-form', novalidate: true, 'aria-labelledby': 'study-heading' });
     this.generalError = element('p', { className: 'form-error', role: 'alert', hidden: true });
+    this.errors = new FormErrors(this.form, this.generalError);
     this.status = element('p', { className: 'form-status', role: 'status', 'aria-live': 'polite' });
     this.form.append(
       element('p', { className: 'hint' }, 'The base job is the one in the job form above; its name and seed are the study’s.'),
@@ -144,11 +147,7 @@ export class StudyForm {
       this.showGeneralError('The server cannot be reached; the study was not submitted. Try again when it is back.');
       return;
     }
-    const body = error.body;
-    const errors = Array.isArray(body.errors) && body.errors.length > 0
-      ? body.errors
-      : [{ field: body.field, error: body.error || error.message }];
-    for (const { field = '', error: message } of errors) {
+    for (const { field = '', error: message } of errorList(error.body, error.message)) {
       if (field.startsWith('base.') && this.jobForm.showFieldError(field.slice(5), message)) {
         this.showGeneralError(`The base job: ${field.slice(5)} ${message}.`);
         continue;
@@ -172,43 +171,19 @@ export class StudyForm {
   }
 
   showFieldError(name, message) {
-    const input = name ? this.form.elements[name] : null;
-    if (!input || input.disabled) return false;
-    const note = this.form.querySelector(`[data-error-for="${name}"]`);
-    note.textContent = note.textContent ? `${note.textContent}; ${message}` : message;
-    note.hidden = false;
-    input.setAttribute('aria-invalid', 'true');
-    return true;
+    return this.errors.mark(name, message);
   }
 
   showGeneralError(message) {
-    this.generalError.textContent = this.generalError.textContent ? `${this.generalError.textContent} ${message}` : message;
-    this.generalError.hidden = false;
+    this.errors.showGeneral(message);
   }
 
   focusFirstError() {
-    const invalid = this.form.querySelector('[aria-invalid="true"]');
-    if (invalid) invalid.focus();
+    this.errors.focusFirst();
   }
 
   clearErrors() {
-    for (const note of this.form.querySelectorAll('[data-error-for]')) {
-      note.textContent = '';
-      note.hidden = true;
-    }
-    for (const input of this.form.querySelectorAll('[aria-invalid]')) input.removeAttribute('aria-invalid');
-    this.generalError.textContent = '';
-    this.generalError.hidden = true;
+    this.errors.clear();
     this.jobForm.clearErrors();
   }
-}
-
-function deletePath(target, path) {
-  const keys = path.split('.');
-  let node = target;
-  for (const key of keys.slice(0, -1)) {
-    node = node[key];
-    if (!node) return;
-  }
-  delete node[keys[keys.length - 1]];
 }

@@ -36,6 +36,56 @@ json objectOf(const char* property, const json& schema) {
   return {{"type", "object"}, {"properties", {{property, schema}}}};
 }
 
+/// A progress stream's operation: its records from the first (or after the one named), then live until the end.
+json progressOperation(const char* summary, const char* record_schema, const char* end_says, const json& not_found,
+                       const json& unauthorized) {
+  return {{"summary", summary},
+          {"parameters",
+           json::array({{{"name", "after"},
+                         {"in", "query"},
+                         {"required", false},
+                         {"schema", {{"type", "integer"}}},
+                         {"description", "resume after this seq (as the Last-Event-ID header)"}},
+                        {{"name", "Last-Event-ID"}, {"in", "header"}, {"required", false}, {"schema", {{"type", "integer"}}}}})},
+          {"responses",
+           {{"200",
+             {{"description",
+               std::string("NDJSON (one record per line), or Server-Sent Events (event: progress, id: seq; then event: "
+                           "end with ") + end_says + ") for Accept: text/event-stream"},
+              {"content",
+               {{"application/x-ndjson", {{"schema", ref(record_schema)}}},
+                {"text/event-stream", {{"schema", {{"type", "string"}}}}}}}}},
+            {"400", errorResponse("after or Last-Event-ID is not an integer")},
+            {"401", unauthorized},
+            {"404", not_found}}}};
+}
+
+/// A file download's operation (Range requests answered with 206).
+json downloadOperation(const char* summary, const char* not_found, const json& unauthorized) {
+  return {{"summary", summary},
+          {"parameters",
+           json::array({{{"name", "inline"},
+                         {"in", "query"},
+                         {"required", false},
+                         {"schema", {{"type", "integer"}, {"enum", {1}}}},
+                         {"description", "1: no Content-Disposition attachment"}}})},
+          {"responses",
+           {{"200", {{"description", "the file"}}},
+            {"206", {{"description", "the requested byte range"}}},
+            {"401", unauthorized},
+            {"404", errorResponse(not_found)},
+            {"416", errorResponse("the range is outside the file")}}}};
+}
+
+/// A folder listing's operation: the files that exist.
+json filesOperation(const char* summary, const json& not_found, const json& unauthorized) {
+  return {{"summary", summary},
+          {"responses",
+           {{"200", jsonResponse("the files", objectOf("files", {{"type", "array"}, {"items", ref("File")}}))},
+            {"401", unauthorized},
+            {"404", not_found}}}};
+}
+
 std::vector<ApiRoute> makeRoutes() {
   const json unauthorized = errorResponse("bearer token missing or wrong (when the server has one)");
   const json not_found = errorResponse("no such job");
@@ -111,45 +161,12 @@ std::vector<ApiRoute> makeRoutes() {
           {"503", errorResponse("the queue is full")},
           {"507", errorResponse("the server's disk is full")}}}}},
       {"GET", "/api/jobs/{id}/progress", "streamProgress",
-       {{"summary", "every progress record from the first, then live until the job ends"},
-        {"parameters",
-         json::array({{{"name", "after"},
-                       {"in", "query"},
-                       {"required", false},
-                       {"schema", {{"type", "integer"}}},
-                       {"description", "resume after this seq (as the Last-Event-ID header)"}},
-                      {{"name", "Last-Event-ID"}, {"in", "header"}, {"required", false}, {"schema", {{"type", "integer"}}}}})},
-        {"responses",
-         {{"200",
-           {{"description",
-             "NDJSON (one record per line), or Server-Sent Events (event: progress, id: seq; then event: end with "
-             "the status) for Accept: text/event-stream"},
-            {"content",
-             {{"application/x-ndjson", {{"schema", ref("ProgressRecord")}}},
-              {"text/event-stream", {{"schema", {{"type", "string"}}}}}}}}},
-          {"400", errorResponse("after or Last-Event-ID is not an integer")},
-          {"401", unauthorized},
-          {"404", not_found}}}}},
+       progressOperation("every progress record from the first, then live until the job ends", "ProgressRecord",
+                         "the status", not_found, unauthorized)},
       {"GET", "/api/jobs/{id}/files/", "listFiles",
-       {{"summary", "the job's result files that exist"},
-        {"responses",
-         {{"200", jsonResponse("the files", objectOf("files", {{"type", "array"}, {"items", ref("File")}}))},
-          {"401", unauthorized},
-          {"404", not_found}}}}},
+       filesOperation("the job's result files that exist", not_found, unauthorized)},
       {"GET", "/api/jobs/{id}/files/{name}", "getFile",
-       {{"summary", "a result file; Range requests answered with 206"},
-        {"parameters",
-         json::array({{{"name", "inline"},
-                       {"in", "query"},
-                       {"required", false},
-                       {"schema", {{"type", "integer"}, {"enum", {1}}}},
-                       {"description", "1: no Content-Disposition attachment"}}})},
-        {"responses",
-         {{"200", {{"description", "the file"}}},
-          {"206", {{"description", "the requested byte range"}}},
-          {"401", unauthorized},
-          {"404", errorResponse("no such job, or no such file")},
-          {"416", errorResponse("the range is outside the file")}}}}},
+       downloadOperation("a result file; Range requests answered with 206", "no such job, or no such file", unauthorized)},
       {"GET", "/api/studies", "listStudies",
        {{"summary", "every study, newest first"},
         {"responses",
@@ -179,47 +196,16 @@ std::vector<ApiRoute> makeRoutes() {
           {"404", no_study},
           {"409", errorResponse("the study has already ended")}}}}},
       {"GET", "/api/studies/{id}/progress", "streamStudyProgress",
-       {{"summary",
-         "the study's records from the first, then live until it ends: one per pour or member state change (a "
-         "member's result with its done record), and a last one (kind study) with the RLP and RCP estimates"},
-        {"parameters",
-         json::array({{{"name", "after"},
-                       {"in", "query"},
-                       {"required", false},
-                       {"schema", {{"type", "integer"}}},
-                       {"description", "resume after this seq (as the Last-Event-ID header)"}},
-                      {{"name", "Last-Event-ID"}, {"in", "header"}, {"required", false}, {"schema", {{"type", "integer"}}}}})},
-        {"responses",
-         {{"200",
-           {{"description",
-             "NDJSON (one record per line), or Server-Sent Events (event: progress, id: seq; then event: end with "
-             "the study's status) for Accept: text/event-stream"},
-            {"content",
-             {{"application/x-ndjson", {{"schema", ref("StudyRecord")}}},
-              {"text/event-stream", {{"schema", {{"type", "string"}}}}}}}}},
-          {"400", errorResponse("after or Last-Event-ID is not an integer")},
-          {"401", unauthorized},
-          {"404", no_study}}}}},
+       progressOperation("the study's records from the first, then live until it ends: one per pour or member state "
+                         "change (a member's result with its done record), and a last one (kind study) with the RLP "
+                         "and RCP estimates",
+                         "StudyRecord", "the study's status", no_study, unauthorized)},
       {"GET", "/api/studies/{id}/files/", "listStudyFiles",
-       {{"summary", "the study's files that exist: study.json, the tables and, once it has ended, its pictures"},
-        {"responses",
-         {{"200", jsonResponse("the files", objectOf("files", {{"type", "array"}, {"items", ref("File")}}))},
-          {"401", unauthorized},
-          {"404", no_study}}}}},
+       filesOperation("the study's files that exist: study.json, the tables and, once it has ended, its pictures",
+                      no_study, unauthorized)},
       {"GET", "/api/studies/{id}/files/{file}", "getStudyFile",
-       {{"summary", "a file of the study; Range requests answered with 206"},
-        {"parameters",
-         json::array({{{"name", "inline"},
-                       {"in", "query"},
-                       {"required", false},
-                       {"schema", {{"type", "integer"}, {"enum", {1}}}},
-                       {"description", "1: no Content-Disposition attachment"}}})},
-        {"responses",
-         {{"200", {{"description", "the file"}}},
-          {"206", {{"description", "the requested byte range"}}},
-          {"401", unauthorized},
-          {"404", errorResponse("no such study, or no such file")},
-          {"416", errorResponse("the range is outside the file")}}}}},
+       downloadOperation("a file of the study; Range requests answered with 206", "no such study, or no such file",
+                         unauthorized)},
   };
 }
 
