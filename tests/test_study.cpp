@@ -282,7 +282,9 @@ std::string withoutWallTime(const std::string& csv) {
   return out;
 }
 
-TEST_F(StudyCommand, KilledStudyRunAgainSkipsFinishedMembersAndEndsAsAnUninterruptedOne) {
+// Slow: three whole tiny studies; over three minutes under the sanitizers, where the server's study tests run
+// the same runner's members.
+TEST_F(StudyCommand, KilledStudyRunAgainSkipsFinishedMembersAndEndsAsAnUninterruptedOneSlow) {
   const auto whole = cli_support::runIn(dir_, CUBEPACK_BINARY, "study tiny.json --out whole --parallel 2");
   ASSERT_EQ(whole.code, 0) << whole.err;
   EXPECT_NE(whole.out.find("RLP "), std::string::npos) << whole.out;
