@@ -29,6 +29,7 @@ add_library(cubepack_render
   src/packing_image.cpp
   src/density_plot.cpp
   src/xy_chart.cpp
+  src/wall_order_plot.cpp
 )
 target_include_directories(cubepack_render PUBLIC include PRIVATE src ${OSMESA_INCLUDE_DIR})
 # OSMesa first: it must come before VTK's libOpenGL on the link line, or GL calls bind to the X11 library and

@@ -19,6 +19,7 @@ const kFileCaptions = {
   'packing_orientation.png': 'Coloured by orientation',
   'packing_cn.png': 'Coloured by coordination number',
   'density.png': 'Density against time',
+  'wall_order.png': 'Order against the distance from the walls',
 };
 
 /** The caption of result file `name`: the table's, "Snapshot N" for packing_NNNN.*, else its name in words

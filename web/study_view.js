@@ -21,6 +21,7 @@ function pictureCaption(name) {
     'cn_vs_density.png': 'Coordination number against final density',
     'p4_vs_density.png': 'Cubatic order P4 against final density',
     'face_face_vs_density.png': 'Face–face contact fraction against final density',
+    'wall_order_vs_density.png': 'Cubes lying on the side walls against final density',
   };
   return captions[name] || name.replace(/\.png$/, '').replace(/_/g, ' ');
 }

@@ -199,6 +199,22 @@ void readContainer(const H5::Group& g, ContainerSpec& c, Vec3& offset) {
 
 // --- the analysis, one group per PackingAnalysis member ---
 
+/// One profile of analysis::WallOrderProfile: a column per quantity, a row per layer.
+void writeWallOrderLayers(const H5::Group& g, const std::vector<analysis::WallOrderLayer>& layers) {
+  std::vector<double> distance, p4, aligned;
+  std::vector<int> cubes;
+  for (const auto& layer : layers) {
+    distance.push_back(layer.distance);
+    cubes.push_back(layer.cubes);
+    p4.push_back(layer.p4);
+    aligned.push_back(layer.aligned);
+  }
+  writeArray(g, "distance", distance, "m");
+  writeArray(g, "cubes", cubes, "-");
+  writeArray(g, "p4", p4, "-");
+  writeArray(g, "aligned", aligned, "-");
+}
+
 void writeOrientation(const H5::Group& g, const analysis::OrientationOrder& o) {
   writeArray(g, "bodies", o.bodies, "-");
   writeArray(g, "tilt", o.tilt, "rad");
@@ -262,6 +278,13 @@ void writeAnalysis(const H5::Group& g, const analysis::PackingAnalysis& a) {
 
   writeOrientation(g.createGroup("orientation"), a.orientation);
   writeOrientation(g.createGroup("orientation_all"), a.orientation_all);
+
+  const H5::Group wall_order = g.createGroup("wall_order");
+  writeScalar(wall_order, "layer_width", a.wall_order.layer_width, "m");
+  writeScalar(wall_order, "alignment_angle", a.wall_order.alignment_angle, "rad");
+  writeScalar(wall_order, "aligned_random", analysis::randomAlignedFraction(a.wall_order.alignment_angle), "-");
+  writeWallOrderLayers(wall_order.createGroup("side"), a.wall_order.side);
+  writeWallOrderLayers(wall_order.createGroup("floor"), a.wall_order.floor);
 
   const H5::Group types = g.createGroup("contact_types");
   const std::vector<long> counts(a.contact_types.counts.begin(), a.contact_types.counts.end());

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "cubepack/render/density_plot.hpp"
+#include "cubepack/render/wall_order_plot.hpp"
 #include "cubepack/render/packing_image.hpp"
 #include "cubepack/render/png_bytes.hpp"
 #include "cubepack/render/vtu_file.hpp"
@@ -79,6 +80,9 @@ void PackingSnapshots::writeFinal(const Snapshot& state, const std::vector<Progr
   plot.width = output_.png.image.width;
   plot.height = output_.png.image.height;
   render::writeBytes(folder_ / result_file::kDensityPlot, render::densityPlotPng(series, plot));
+  render::writeBytes(folder_ / result_file::kWallOrderPlot,
+                     render::wallOrderPng(final_packing.wall_order, final_packing.length_scale, name_, plot.width,
+                                          plot.height));
 }
 
 }  // namespace cubepack

@@ -7,7 +7,7 @@ namespace cubepack::result_file {
 
 const std::vector<std::string>& servedNames() {
   static const std::vector<std::string> names = {kJob,    kSeries,  kSummary,           kResult,   kVtu,
-                                                 kPvd,    kPicture, kOrientationPicture, kCnPicture, kDensityPlot};
+                                                 kPvd,    kPicture, kOrientationPicture, kCnPicture, kDensityPlot, kWallOrderPlot};
   return names;
 }
 

@@ -83,7 +83,9 @@ std::vector<std::string> writeStudyPictures(const std::filesystem::path& folder,
     const char* label;
   } structures[] = {{"mean_cn", "cn_vs_density.png", "mean coordination number (-)"},
                     {"p4", "p4_vs_density.png", "cubatic order P4 (-)"},
-                    {"face_face", "face_face_vs_density.png", "face-face fraction of contacts (-)"}};
+                    {"face_face", "face_face_vs_density.png", "face-face fraction of contacts (-)"},
+                    {"side_aligned", "wall_order_vs_density.png",
+                     "fraction of the cubes within a of a side wall lying with a face on it (-)"}};
   for (const auto& st : structures) {
     const int q = memberQuantity(st.quantity);
     render::ChartSeries members;

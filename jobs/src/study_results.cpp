@@ -21,7 +21,7 @@ enum Quantity {
   kLoose, kLooseError, kLooseEnvelope, kLooseEnvelopeError, kLooseWholeBed,
   kFinal, kFinalError, kFinalEnvelope, kFinalEnvelopeError, kFinalWholeBed,
   kGain, kMeanCn, kP4, kS2, kFaceFace, kEdgeFace, kVertexFace, kBedHeight, kCubes, kP4Random,
-  kTimeStep, kSimulatedTime, kWallTime, kQuantityCount
+  kSideAligned, kFloorAligned, kTimeStep, kSimulatedTime, kWallTime, kQuantityCount
 };
 
 std::string number(double v) {
@@ -60,7 +60,7 @@ const std::vector<std::string>& memberQuantityNames() {
       "final_density", "final_density_error", "final_envelope", "final_envelope_error", "final_whole_bed",
       "density_gain",  "mean_cn",             "p4",             "s2",                   "face_face",
       "edge_face",     "vertex_face",         "bed_height",     "cubes_in_region",      "p4_random",
-      "time_step",     "simulated_time",      "wall_time"};
+      "side_aligned",  "floor_aligned",       "time_step",     "simulated_time",      "wall_time"};
   return names;
 }
 
@@ -116,6 +116,9 @@ MemberRow memberRow(const StudyMember& member, const std::string& pour, const Pa
   const int cubes = static_cast<int>(fin.orientation.bodies.size());
   q[kCubes] = cubes;
   q[kP4Random] = p4RandomLimit(cubes);
+  // The cubes whose centres lie within a of a side wall or of the floor: their first layer of cubes.
+  q[kSideAligned] = analysis::alignedWithin(fin.wall_order.side, fin.length_scale);
+  q[kFloorAligned] = analysis::alignedWithin(fin.wall_order.floor, fin.length_scale);
   q[kTimeStep] = r.time_step;
   q[kSimulatedTime] = r.series.empty() ? kNaN : r.series.back().time;
   q[kWallTime] = r.wall_time;

@@ -26,7 +26,27 @@ json density(const analysis::PackingAnalysis& a) {
           {"samples", a.density.samples}};
 }
 
-/// The structure of a packing: coordination, rdf, order, contact_types and bed_height.
+json wallOrderLayers(const std::vector<analysis::WallOrderLayer>& layers) {
+  json out = {{"distance", json::array()}, {"cubes", json::array()}, {"p4", json::array()}, {"aligned", json::array()}};
+  for (const auto& layer : layers) {
+    out["distance"].push_back(number(layer.distance));
+    out["cubes"].push_back(layer.cubes);
+    out["p4"].push_back(number(layer.p4));
+    out["aligned"].push_back(number(layer.aligned));
+  }
+  return out;
+}
+
+json wallOrder(const analysis::WallOrderProfile& w) {
+  constexpr double kDegree = 3.14159265358979323846 / 180;
+  return {{"layer_width", number(w.layer_width)},
+          {"alignment_angle_deg", number(w.alignment_angle / kDegree)},
+          {"aligned_random", number(analysis::randomAlignedFraction(w.alignment_angle))},
+          {"side", wallOrderLayers(w.side)},
+          {"floor", wallOrderLayers(w.floor)}};
+}
+
+/// The structure of a packing: coordination, rdf, order, contact_types, wall_order and bed_height.
 json structure(const analysis::PackingAnalysis& f) {
   const analysis::ContactTypes& t = f.contact_types;
   return {{"coordination",
@@ -46,12 +66,14 @@ json structure(const analysis::PackingAnalysis& f) {
             {"vertex_face", t.count(analysis::ContactType::VertexFace)},
             {"edge_edge", t.count(analysis::ContactType::EdgeEdge)},
             {"other", t.count(analysis::ContactType::Other)}}},
+          {"wall_order", wallOrder(f.wall_order)},
           {"bed_height", number(f.bed.height)}};
 }
 
 const json& structureUnits() {
   static const json units = {{"coordination", "-"}, {"rdf.r", "m"},         {"rdf.g", "-"},
-                             {"order", "-"},        {"contact_types", "-"}, {"bed_height", "m"}};
+                             {"order", "-"},        {"contact_types", "-"}, {"bed_height", "m"},
+                             {"wall_order.layer_width", "m"}, {"wall_order.*.distance", "m"}, {"wall_order.*.aligned", "-"}};
   return units;
 }
 

@@ -301,7 +301,8 @@ async function main() {
   await page.waitForFunction((id) => window.location.hash === `#study=${id}`, study.id);
   await page.waitForSelector(`.study-table tr[data-study-id="${study.id}"]`);
   check(true, 'the study appears in the study list');
-  await page.waitForSelector('#job-view .badge-done', { timeout: kJobFinish_ms });
+  // The study's own badge (its members' rows have badges of their own).
+  await page.waitForSelector('#job-view .job-title .badge-done', { timeout: kJobFinish_ms });
   check(true, 'the study view shows the study done');
   // Final and loose density at each of the two values of Γ.
   await page.waitForFunction(() => Number(document.querySelector('#study-chart')?.dataset.points) === 4, null,

@@ -26,6 +26,7 @@ PackingAnalysis analyzePacking(const Snapshot& snapshot, const AnalysisSettings&
   result.orientation = orientationOrder(snapshot, inside);
   result.orientation_all = orientationOrder(snapshot, all);
   result.contact_types = contactTypes(snapshot, settings.contact_types);
+  result.wall_order = wallOrderProfile(snapshot, a, result.bed.height, settings.wall_order);
   return result;
 }
 

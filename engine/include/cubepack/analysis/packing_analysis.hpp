@@ -7,6 +7,7 @@
 #include "cubepack/analysis/packing_density.hpp"
 #include "cubepack/analysis/radial_distribution.hpp"
 #include "cubepack/analysis/sampling_region.hpp"
+#include "cubepack/analysis/wall_order.hpp"
 
 namespace cubepack::analysis {
 
@@ -17,6 +18,7 @@ struct AnalysisSettings {
   DensitySettings density;
   RdfSettings rdf;
   ContactTypeSettings contact_types;
+  WallOrderSettings wall_order;
   int threads = 0;                  ///< OpenMP threads (-); 0: OpenMP's default. Results do not depend on it.
 };
 
@@ -31,6 +33,7 @@ struct PackingAnalysis {
   OrientationOrder orientation;     ///< cubes whose centre lies in the region
   OrientationOrder orientation_all; ///< all cubes
   ContactTypes contact_types;       ///< all touching cube pairs
+  WallOrderProfile wall_order;      ///< order layer by layer from the side walls and the floor
 };
 
 [[nodiscard]] PackingAnalysis analyzePacking(const Snapshot& snapshot, const AnalysisSettings& settings = {});

@@ -17,6 +17,7 @@ inline constexpr const char* kPicture = "packing.png";            ///< coloured 
 inline constexpr const char* kOrientationPicture = "packing_orientation.png";
 inline constexpr const char* kCnPicture = "packing_cn.png";
 inline constexpr const char* kDensityPlot = "density.png";        ///< density against time
+inline constexpr const char* kWallOrderPlot = "wall_order.png";   ///< order against the distance from the walls
 inline constexpr const char* kCheckpoint = "checkpoint.h5";       ///< state to resume from (not served)
 inline constexpr const char* kLoose = "loose.h5";                 ///< the state after the pour (not served)
 inline constexpr const char* kTrajectory = "trajectory.csv";      ///< explicit-body jobs' record
