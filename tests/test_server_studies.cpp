@@ -43,6 +43,13 @@ std::string withoutWallTime(const std::string& table) {
   return out;
 }
 
+/// Submit `study`; returns the study object the server answers with 201 (null for any other answer).
+json submitStudy(httplib::Client& c, const json& study) {
+  auto r = c.Post("/api/studies", study.dump(), "application/json");
+  if (!r || r->status != 201) return nullptr;
+  return parseBody(r);
+}
+
 json waitForStudy(httplib::Client& c, const std::string& id, const std::vector<std::string>& statuses,
                   double seconds = 120) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
@@ -213,11 +220,10 @@ TEST_F(ServerStudies, CancelStopsTheQueuedAndRunningMembersAtOnce) {
   ServerProcess server(work_ / "data", {"--workers", "1"});
   ASSERT_TRUE(server.listening());
   auto c = server.client();
-  auto posted = c.Post("/api/studies", study.dump(), "application/json");
-  ASSERT_TRUE(posted);
-  ASSERT_EQ(posted->status, 201) << posted->body;
-  const std::string id = json::parse(posted->body)["id"];
-  const std::string first = json::parse(posted->body)["members"][0]["job"];
+  const json created = submitStudy(c, study);
+  ASSERT_TRUE(created.is_object()) << "the study was not accepted with 201";
+  const std::string id = created["id"];
+  const std::string first = created["members"][0]["job"];
   const json running = waitForStatus(c, first, {"running"});
   ASSERT_EQ(running["status"], "running");
 
@@ -251,11 +257,10 @@ TEST_F(ServerStudies, AKilledServerTakesTheStudyUpAgainAndEndsWithTheSameTablesS
     ServerProcess server(work_ / "data", {"--workers", "1"});
     ASSERT_TRUE(server.listening());
     auto c = server.client();
-    auto posted = c.Post("/api/studies", study.dump(), "application/json");
-    ASSERT_TRUE(posted);
-    ASSERT_EQ(posted->status, 201) << posted->body;
-    id = json::parse(posted->body)["id"];
-    first = json::parse(posted->body)["members"][0]["job"];
+    const json created = submitStudy(c, study);
+    ASSERT_TRUE(created.is_object()) << "the study was not accepted with 201";
+    id = created["id"];
+    first = created["members"][0]["job"];
     // Killed while the first member runs, after its first checkpoint.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::minutes(2);
     while (std::chrono::steady_clock::now() < deadline &&
