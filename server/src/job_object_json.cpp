@@ -14,13 +14,6 @@ nlohmann::json orNull(const std::optional<T>& value) {
   return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
 }
 
-nlohmann::json readJsonFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  const auto parsed = nlohmann::json::parse(in, nullptr, false);
-  return parsed.is_discarded() ? nlohmann::json(nullptr) : parsed;
-}
-
 nlohmann::json studyPartJson(const std::optional<StudyPart>& part) {
   if (!part) return nullptr;
   nlohmann::json out = {{"id", part->study_id},
@@ -32,6 +25,13 @@ nlohmann::json studyPartJson(const std::optional<StudyPart>& part) {
 }
 
 }  // namespace
+
+nlohmann::json readJsonFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  if (!in) return nullptr;
+  const auto parsed = nlohmann::json::parse(in, nullptr, false);
+  return parsed.is_discarded() ? nlohmann::json(nullptr) : parsed;
+}
 
 nlohmann::json jobFilesJson(const std::string& id, const std::filesystem::path& folder) {
   nlohmann::json files = nlohmann::json::array();

@@ -11,6 +11,7 @@
 #include "cubepack/jobs/study_plan.hpp"
 #include "cubepack/jobs/study_runner.hpp"
 #include "cubepack/server/job_id.hpp"
+#include "cubepack/server/job_object_json.hpp"
 #include "cubepack/server/utc_time.hpp"
 
 namespace cubepack::server {
@@ -96,12 +97,6 @@ bool ended(const std::vector<JobRecord>& jobs) {
   return std::all_of(jobs.begin(), jobs.end(), [](const JobRecord& j) { return isFinished(j.status); });
 }
 
-json readJsonFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) return nullptr;
-  const auto parsed = json::parse(in, nullptr, false);
-  return parsed.is_discarded() ? json(nullptr) : parsed;
-}
 
 }  // namespace
 

@@ -14,6 +14,9 @@ namespace cubepack::server {
 [[nodiscard]] nlohmann::json jobObjectJson(const JobRecord& job, const std::filesystem::path& folder,
                                            const std::optional<JobProgress>& live = std::nullopt);
 
+/// A JSON file's content (a job's or a study's summary.json), or null when it is missing or does not parse.
+[[nodiscard]] nlohmann::json readJsonFile(const std::filesystem::path& path);
+
 /// The result files of a job folder that exist: [{"name", "size", "url"}, ...].
 [[nodiscard]] nlohmann::json jobFilesJson(const std::string& id, const std::filesystem::path& folder);
 
