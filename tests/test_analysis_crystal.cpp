@@ -71,10 +71,14 @@ TEST(AnalysisCrystal, DensityIsOneInside) {
   EXPECT_EQ(r.density.samples, 200000);
   EXPECT_DOUBLE_EQ(r.density.solid, 1.0);
   EXPECT_DOUBLE_EQ(r.density.solid_error, 0.0);
-  // The envelope (union of 4x4x4 spheres r = a/6) leaves gaps along the edges and in the lattice cells.
-  EXPECT_LT(r.density.envelope, 0.99);
-  EXPECT_GT(r.density.envelope, 0.8);
-  std::printf("crystal: envelope density %.4f +- %.4f\n", r.density.envelope, r.density.envelope_error);
+  // The union of 4x4x4 spheres r = a/6 leaves gaps along the edges and in the lattice cells; their hull (the
+  // rounded cube) only along the edges where four cubes meet. Union inside hull inside cube, at every point.
+  EXPECT_LT(r.density.sphere_union, 0.99);
+  EXPECT_GT(r.density.sphere_union, 0.8);
+  EXPECT_GT(r.density.hull, r.density.sphere_union);
+  EXPECT_LT(r.density.hull, 1.0);
+  std::printf("crystal: hull density %.4f +- %.4f, sphere union %.4f +- %.4f\n", r.density.hull, r.density.hull_error,
+              r.density.sphere_union, r.density.sphere_union_error);
 }
 
 TEST(AnalysisCrystal, CoordinationSixInside) {
@@ -134,7 +138,8 @@ TEST(AnalysisCrystal, SameResultWithOneAndTwoThreads) {
   two.threads = 2;
   const PackingAnalysis a = analyzePacking(theCrystal(), one), b = analyzePacking(theCrystal(), two);
   EXPECT_EQ(a.bed.height, b.bed.height);
-  EXPECT_EQ(a.density.envelope, b.density.envelope);
+  EXPECT_EQ(a.density.hull, b.density.hull);
+  EXPECT_EQ(a.density.sphere_union, b.density.sphere_union);
   EXPECT_EQ(a.rdf.counts, b.rdf.counts);
   EXPECT_EQ(a.rdf.g, b.rdf.g);
   EXPECT_EQ(a.coordination.per_body, b.coordination.per_body);

@@ -206,7 +206,25 @@ TEST(AnalysisIdealGas, RdfIsOne) {
   std::printf("ideal gas: worst |<g> - 1| / standard error of the mean over %d runs: %.2f\n", runs, worst);
 }
 
-// One cube cut by the region's boundary: the measured solid volume rho V equals the exact intersection.
+// The hull of the default cube's spheres (n = 4, r = a/6): the box their centres span, of edge c = a - 2r = 2a/3,
+// grown by r: c^3 + 6 c^2 r + 3 pi c r^2 + 4/3 pi r^3 = 8/27 + 4/9 + pi/18 + pi/162 (in a^3).
+constexpr double kRoundedCube = 8.0 / 27 + 4.0 / 9 + kPi / 18 + kPi / 162;
+
+TEST(AnalysisDensity, HullOfTheLatticeCubeIsTheRoundedCube) {
+  const ShapeGeometry g = shapeGeometry(cubeTemplate(MassModel::Union));
+  EXPECT_NEAR(g.hull_volume / std::pow(kEdge, 3), kRoundedCube, 1e-12);
+  EXPECT_NEAR(g.hull_radius, kEdge / 6, 1e-15);
+  EXPECT_NEAR(g.hull_core_half.x(), kEdge / 3, 1e-15);
+  // A cluster whose centres do not fill their bounding box (three spheres in an L) has no hull computed.
+  ShapeSpec spec;
+  spec.type = ShapeSpec::Type::Spheres;
+  spec.centres = {Vec3::Zero(), Vec3(kEdge, 0, 0), Vec3(0, kEdge, 0)};
+  spec.radii = {kEdge / 2, kEdge / 2, kEdge / 2};
+  EXPECT_TRUE(std::isnan(shapeGeometry(makeTemplate(spec, 2500, MassModel::Union, 64)).hull_volume));
+}
+
+// One cube cut by the region's boundary: the measured volume rho V of each of the three equals the exact
+// intersection.
 TEST(AnalysisDensity, PartialVolumeOfOneCube) {
   const ShapeTemplate t = cubeTemplate(MassModel::Union);
   const double a3 = std::pow(kEdge, 3);
@@ -217,7 +235,7 @@ TEST(AnalysisDensity, PartialVolumeOfOneCube) {
     Quat q;
     SamplingRegion region;
     double inside;         // exact volume of the true cube in the region (m^3)
-    double envelope_part;  // fraction of the envelope in the region (-)
+    double part;           // fraction of the hull and of the sphere union in the region, by symmetry (-)
   };
   const Quat turned(Eigen::AngleAxisd(kPi / 4, Vec3::UnitZ()));
   const std::vector<Case> cases = {
@@ -230,12 +248,15 @@ TEST(AnalysisDensity, PartialVolumeOfOneCube) {
     const Snapshot s = snapshotOf(t, {Vec3::Zero()}, {c.q}, 4 * kEdge);
     const PackingDensity d = packingDensity(s, c.region, settings);
     const double v = d.region_volume;
-    std::printf("%-20s solid volume %.5f +- %.5f a^3 (exact %.5f); envelope %.5f +- %.5f a^3 (exact %.5f)\n", c.name,
-                d.solid * v / a3, d.solid_error * v / a3, c.inside / a3, d.envelope * v / a3,
-                d.envelope_error * v / a3, c.envelope_part * t.mass_properties.volume / a3);
+    std::printf("%-20s solid %.5f +- %.5f a^3 (exact %.5f); hull %.5f +- %.5f a^3 (exact %.5f); "
+                "sphere union %.5f +- %.5f a^3 (exact %.5f)\n",
+                c.name, d.solid * v / a3, d.solid_error * v / a3, c.inside / a3, d.hull * v / a3, d.hull_error * v / a3,
+                c.part * kRoundedCube, d.sphere_union * v / a3, d.sphere_union_error * v / a3,
+                c.part * t.mass_properties.volume / a3);
     EXPECT_NEAR(d.solid * v, c.inside, 4 * d.solid_error * v) << c.name;
-    EXPECT_NEAR(d.envelope * v, c.envelope_part * t.mass_properties.volume,
-                4 * d.envelope_error * v + t.mass_properties.volume_error)
+    EXPECT_NEAR(d.hull * v, c.part * kRoundedCube * a3, 4 * d.hull_error * v) << c.name;
+    EXPECT_NEAR(d.sphere_union * v, c.part * t.mass_properties.volume,
+                4 * d.sphere_union_error * v + t.mass_properties.volume_error)
         << c.name;
   }
 }
@@ -278,7 +299,8 @@ TEST(AnalysisThreads, SameResultWithOneAndTwoThreads) {
   const PackingAnalysis a = analyzePacking(s, one), b = analyzePacking(s, two);
   EXPECT_EQ(a.bed.height, b.bed.height);
   EXPECT_EQ(a.density.solid, b.density.solid);
-  EXPECT_EQ(a.density.envelope, b.density.envelope);
+  EXPECT_EQ(a.density.hull, b.density.hull);
+  EXPECT_EQ(a.density.sphere_union, b.density.sphere_union);
   EXPECT_EQ(a.rdf.counts, b.rdf.counts);
   EXPECT_EQ(a.orientation.p4, b.orientation.p4);
   EXPECT_EQ(a.orientation.s2, b.orientation.s2);

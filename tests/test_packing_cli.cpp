@@ -218,7 +218,11 @@ TEST_F(PackingCli, TinyRunWritesEveryOutputAndAnalyzeAgreesSlow) {
   const double loose = summary["loose_density"]["solid"], final_density = summary["final_density"]["solid"];
   EXPECT_GT(loose, 0.4);
   EXPECT_LT(final_density, 0.85);
-  EXPECT_GT(summary["final_density"]["envelope"].get<double>(), 0);
+  // The three volumes nest: union of the element spheres inside their hull inside the cube.
+  const json& f = summary["final_density"];
+  EXPECT_GT(f["sphere_union"].get<double>(), 0);
+  EXPECT_LT(f["sphere_union"].get<double>(), f["hull"].get<double>());
+  EXPECT_LT(f["hull"].get<double>(), f["solid"].get<double>());
   EXPECT_GT(summary["coordination"]["mean_in_region"].get<double>(), 1);
   EXPECT_GT(summary["element_sphere_steps_per_s"].get<double>(), 0);
   EXPECT_GT(summary["wall_time_s"].get<double>(), 0);

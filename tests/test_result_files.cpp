@@ -452,7 +452,8 @@ TEST(SummaryJson, HasTheFieldsAndNoNaN) {
     EXPECT_TRUE(summary.contains(field)) << field;
   }
   for (const char* density : {"loose_density", "final_density"}) {
-    for (const char* field : {"solid", "solid_error", "envelope", "envelope_error", "whole_bed", "samples"})
+    for (const char* field : {"solid", "solid_error", "hull", "hull_error", "sphere_union", "sphere_union_error", "whole_bed",
+                              "samples"})
       EXPECT_TRUE(summary[density].contains(field)) << density << "." << field;
   }
   for (const char* field : {"mean_in_region", "mean", "histogram", "bodies_touching_walls"})

@@ -1,6 +1,8 @@
 // How a form shows what is wrong: a message under the input it is about (marked invalid for assistive
 // technology), a general message for the rest, and the focus on the first invalid input.
 
+import { ApiError } from './server_api.js';
+
 export class FormErrors {
   /** `form` holds the inputs and their `[data-error-for="<name>"]` notes; `general` is the form's own note. */
   constructor(form, general) {
@@ -38,6 +40,21 @@ export class FormErrors {
     this.general.textContent = '';
     this.general.hidden = true;
   }
+}
+
+/**
+ * Shows why a submission failed on `errors` (a FormErrors): that the server could not be reached (`what`
+ * names the thing not submitted), or each of the server's messages where `place(field, message)` puts it
+ * (false: shown as a general message, with its field), then focuses the first marked input.
+ */
+export function showSubmitFailure(errors, error, what, place) {
+  if (!(error instanceof ApiError)) {
+    errors.showGeneral(`The server cannot be reached; the ${what} was not submitted. Try again when it is back.`);
+    return;
+  }
+  for (const { field = '', error: message } of errorList(error.body, error.message))
+    if (!place(field, message)) errors.showGeneral(field ? `${field}: ${message}` : message);
+  errors.focusFirst();
 }
 
 /** The errors of an error answer: its list, or its one error. */

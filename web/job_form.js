@@ -6,7 +6,7 @@
 
 import { ApiError, estimateJob, getDefaults, onReachabilityChange, submitJob } from './server_api.js';
 import { element } from './dom.js';
-import { FormErrors, errorList } from './form_errors.js';
+import { FormErrors, errorList, showSubmitFailure } from './form_errors.js';
 import { deletePath, getPath, setPath } from './job_paths.js';
 import { formatBytes, formatDuration, formatNumber } from './format.js';
 
@@ -237,14 +237,7 @@ export class JobForm {
   }
 
   showSubmitError(error) {
-    if (!(error instanceof ApiError)) {
-      this.showGeneralError('The server cannot be reached; the job was not submitted. Try again when it is back.');
-      return;
-    }
-    for (const { field, error: message } of errorList(error.body, error.message)) {
-      if (!this.showFieldError(field, message)) this.showGeneralError(field ? `${field}: ${message}` : message);
-    }
-    this.focusFirstError();
+    showSubmitFailure(this.errors, error, 'job', (field, message) => this.showFieldError(field, message));
   }
 
   /** Shows `message` under the input for `path` (or the nearest enclosing field shown); false if none. */

@@ -2,9 +2,9 @@
 // the number of seeds (replicates of every point), built into the study JSON that `cubepack study` reads. The
 // server validates; a message about the base job is shown next to the job form's field, the others here.
 
-import { ApiError, submitStudy } from './server_api.js';
+import { submitStudy } from './server_api.js';
 import { element } from './dom.js';
-import { FormErrors, errorList } from './form_errors.js';
+import { FormErrors, showSubmitFailure } from './form_errors.js';
 import { deletePath } from './job_paths.js';
 
 /** The fields a study usually varies, with how they read. */
@@ -143,18 +143,14 @@ export class StudyForm {
   }
 
   showSubmitError(error) {
-    if (!(error instanceof ApiError)) {
-      this.showGeneralError('The server cannot be reached; the study was not submitted. Try again when it is back.');
-      return;
-    }
-    for (const { field = '', error: message } of errorList(error.body, error.message)) {
+    showSubmitFailure(this.errors, error, 'study', (field, message) => {
+      // A message about the base job goes under the job form's field, and is said here too.
       if (field.startsWith('base.') && this.jobForm.showFieldError(field.slice(5), message)) {
         this.showGeneralError(`The base job: ${field.slice(5)} ${message}.`);
-        continue;
+        return true;
       }
-      if (!this.showFieldError(this.formFieldOf(field), message)) this.showGeneralError(field ? `${field}: ${message}` : message);
-    }
-    this.focusFirstError();
+      return this.showFieldError(this.formFieldOf(field), message);
+    });
   }
 
   /** The input a server message's field path is about ("vary.vibration.gamma[2]" is the values of that axis). */

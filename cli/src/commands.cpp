@@ -76,7 +76,8 @@ int runPackingCommand(const JobConfig& config, const RunOptions& options, std::o
     const analysis::PackingAnalysis& f = r.final_packing;
     out << "loose density " << number(r.loose.density.solid) << " (after pouring), final density "
         << number(f.density.solid) << " +- " << number(f.density.solid_error)
-        << " (true cubes in the sampling region; sphere envelope " << number(f.density.envelope) << ")\n"
+        << " (true cubes in the sampling region; hull of the element spheres " << number(f.density.hull)
+        << ", their union " << number(f.density.sphere_union) << ")\n"
         << "mean CN " << number(f.coordination.mean_in_region, "%.2f") << ", P4 " << number(f.orientation.p4, "%.3f")
         << ", S2 " << number(f.orientation.s2, "%.3f") << "\n"
         << "outputs in " << folder.string() << "/ (" << servedFileList() << "), " << number(r.wall_time, "%.0f")

@@ -251,8 +251,10 @@ void writeAnalysis(const H5::Group& g, const analysis::PackingAnalysis& a) {
   const H5::Group density = g.createGroup("density");
   writeScalar(density, "solid", a.density.solid, "-");
   writeScalar(density, "solid_error", a.density.solid_error, "-");
-  writeScalar(density, "envelope", a.density.envelope, "-");
-  writeScalar(density, "envelope_error", a.density.envelope_error, "-");
+  writeScalar(density, "hull", a.density.hull, "-");
+  writeScalar(density, "hull_error", a.density.hull_error, "-");
+  writeScalar(density, "sphere_union", a.density.sphere_union, "-");
+  writeScalar(density, "sphere_union_error", a.density.sphere_union_error, "-");
   writeScalar(density, "samples", a.density.samples, "-");
   writeScalar(density, "region_volume", a.density.region_volume, "m^3");
 

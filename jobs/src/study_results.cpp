@@ -18,8 +18,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 enum Quantity {
-  kLoose, kLooseError, kLooseEnvelope, kLooseEnvelopeError, kLooseWholeBed,
-  kFinal, kFinalError, kFinalEnvelope, kFinalEnvelopeError, kFinalWholeBed,
+  kLoose, kLooseError, kLooseHull, kLooseHullError, kLooseSphereUnion, kLooseSphereUnionError, kLooseWholeBed,
+  kFinal, kFinalError, kFinalHull, kFinalHullError, kFinalSphereUnion, kFinalSphereUnionError, kFinalWholeBed,
   kGain, kMeanCn, kP4, kS2, kFaceFace, kEdgeFace, kVertexFace, kBedHeight, kCubes, kP4Random,
   kSideAligned, kFloorAligned, kTimeStep, kSimulatedTime, kWallTime, kQuantityCount
 };
@@ -56,11 +56,12 @@ const char* memberStatusName(MemberStatus status) {
 
 const std::vector<std::string>& memberQuantityNames() {
   static const std::vector<std::string> names = {
-      "loose_density", "loose_density_error", "loose_envelope", "loose_envelope_error", "loose_whole_bed",
-      "final_density", "final_density_error", "final_envelope", "final_envelope_error", "final_whole_bed",
-      "density_gain",  "mean_cn",             "p4",             "s2",                   "face_face",
-      "edge_face",     "vertex_face",         "bed_height",     "cubes_in_region",      "p4_random",
-      "side_aligned",  "floor_aligned",       "time_step",     "simulated_time",      "wall_time"};
+      "loose_density", "loose_density_error", "loose_hull", "loose_hull_error", "loose_sphere_union",
+      "loose_sphere_union_error", "loose_whole_bed",
+      "final_density", "final_density_error", "final_hull", "final_hull_error", "final_sphere_union",
+      "final_sphere_union_error", "final_whole_bed",
+      "density_gain", "mean_cn", "p4", "s2", "face_face", "edge_face", "vertex_face", "bed_height",
+      "cubes_in_region", "p4_random", "side_aligned", "floor_aligned", "time_step", "simulated_time", "wall_time"};
   return names;
 }
 
@@ -93,13 +94,17 @@ MemberRow memberRow(const StudyMember& member, const std::string& pour, const Pa
   const analysis::PackingAnalysis &loose = r.loose, &fin = r.final_packing;
   q[kLoose] = loose.density.solid;
   q[kLooseError] = loose.density.solid_error;
-  q[kLooseEnvelope] = loose.density.envelope;
-  q[kLooseEnvelopeError] = loose.density.envelope_error;
+  q[kLooseHull] = loose.density.hull;
+  q[kLooseHullError] = loose.density.hull_error;
+  q[kLooseSphereUnion] = loose.density.sphere_union;
+  q[kLooseSphereUnionError] = loose.density.sphere_union_error;
   q[kLooseWholeBed] = loose.whole_bed_density;
   q[kFinal] = fin.density.solid;
   q[kFinalError] = fin.density.solid_error;
-  q[kFinalEnvelope] = fin.density.envelope;
-  q[kFinalEnvelopeError] = fin.density.envelope_error;
+  q[kFinalHull] = fin.density.hull;
+  q[kFinalHullError] = fin.density.hull_error;
+  q[kFinalSphereUnion] = fin.density.sphere_union;
+  q[kFinalSphereUnionError] = fin.density.sphere_union_error;
   q[kFinalWholeBed] = fin.whole_bed_density;
   q[kGain] = fin.density.solid - loose.density.solid;
   q[kMeanCn] = fin.coordination.mean_in_region;

@@ -20,8 +20,10 @@ json numbers(const std::vector<double>& xs) {
 json density(const analysis::PackingAnalysis& a) {
   return {{"solid", number(a.density.solid)},
           {"solid_error", number(a.density.solid_error)},
-          {"envelope", number(a.density.envelope)},
-          {"envelope_error", number(a.density.envelope_error)},
+          {"hull", number(a.density.hull)},
+          {"hull_error", number(a.density.hull_error)},
+          {"sphere_union", number(a.density.sphere_union)},
+          {"sphere_union_error", number(a.density.sphere_union_error)},
           {"whole_bed", number(a.whole_bed_density)},
           {"samples", a.density.samples}};
 }

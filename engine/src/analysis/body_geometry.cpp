@@ -8,6 +8,39 @@
 
 namespace cubepack::analysis {
 
+namespace {
+
+// The hull of equal spheres is their centres' convex hull grown by the radius. When the centres' bounding box
+// (in the shape frame) has a sphere at each of its corners, that convex hull is the box itself, and the hull a
+// box with rounded edges and corners, whose volume is exact: box + slabs on the faces + quarter cylinders
+// along the edges + the corner ball.
+void setRoundedBoxHull(ShapeGeometry& g) {
+  g.hull_volume = std::numeric_limits<double>::quiet_NaN();
+  if (g.sphere_centres.empty()) return;
+  const double r = g.sphere_radii.front();
+  Vec3 lo = g.sphere_centres.front(), hi = lo;
+  for (std::size_t k = 0; k < g.sphere_centres.size(); ++k) {
+    if (std::abs(g.sphere_radii[k] - r) > 1e-12 * r) return;
+    lo = lo.cwiseMin(g.sphere_centres[k]);
+    hi = hi.cwiseMax(g.sphere_centres[k]);
+  }
+  const double tolerance = 1e-9 * std::max(r, (hi - lo).maxCoeff());
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 c((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(), (corner & 4) ? hi.z() : lo.z());
+    const bool present = std::any_of(g.sphere_centres.begin(), g.sphere_centres.end(),
+                                     [&](const Vec3& x) { return (x - c).cwiseAbs().maxCoeff() <= tolerance; });
+    if (!present) return;
+  }
+  const Vec3 e = hi - lo;
+  g.hull_centre = 0.5 * (lo + hi);
+  g.hull_core_half = 0.5 * e;
+  g.hull_radius = r;
+  g.hull_volume = e.prod() + 2 * r * (e.x() * e.y() + e.y() * e.z() + e.z() * e.x()) + kPi * r * r * e.sum() +
+                  4.0 / 3.0 * kPi * r * r * r;
+}
+
+}  // namespace
+
 ShapeGeometry shapeGeometry(const ShapeTemplate& shape) {
   ShapeGeometry g;
   // Template centres are in the principal frame about the centre of mass; the shape frame differs from it by
@@ -40,6 +73,7 @@ ShapeGeometry shapeGeometry(const ShapeTemplate& shape) {
       g.length = 2 * g.reach;
       break;
   }
+  setRoundedBoxHull(g);
   return g;
 }
 
@@ -58,7 +92,14 @@ double lengthScale(const Snapshot& snapshot) {
   return a;
 }
 
-bool PlacedBody::insideEnvelope(const Vec3& p) const {
+bool PlacedBody::insideHull(const Vec3& p) const {
+  if (!std::isfinite(shape->hull_volume)) return false;
+  const Vec3 local = rotation.transpose() * (p - centre) - shape->hull_centre;
+  const Vec3 outside = (local.cwiseAbs() - shape->hull_core_half).cwiseMax(0.0);
+  return outside.squaredNorm() <= shape->hull_radius * shape->hull_radius;
+}
+
+bool PlacedBody::insideSphereUnion(const Vec3& p) const {
   const Vec3 local = rotation.transpose() * (p - centre);
   const std::vector<Vec3>& c = shape->sphere_centres;
   const std::vector<double>& r = shape->sphere_radii;
@@ -79,7 +120,7 @@ bool PlacedBody::insideSolid(const Vec3& p) const {
     case ShapeGeometry::Kind::Ball:
       return (p - centre - rotation * shape->solid_centre).squaredNorm() <= shape->ball_radius * shape->ball_radius;
     case ShapeGeometry::Kind::Cluster:
-      return insideEnvelope(p);
+      return insideSphereUnion(p);
   }
   return false;
 }

@@ -36,7 +36,7 @@ PackingDensity packingDensity(const Snapshot& snapshot, const SamplingRegion& re
   PackingDensity result;
   result.region_volume = region.volume();
   if (region.empty() || settings.samples <= 0) {
-    result.solid = result.envelope = std::numeric_limits<double>::quiet_NaN();
+    result.solid = result.hull = result.sphere_union = std::numeric_limits<double>::quiet_NaN();
     return result;
   }
   const std::vector<ShapeGeometry> shapes = shapeGeometries(snapshot);
@@ -51,9 +51,13 @@ PackingDensity packingDensity(const Snapshot& snapshot, const SamplingRegion& re
   const long n = settings.samples;
   const long chunks = (n + kChunk - 1) / kChunk;
   const bool cylinder = region.shape == SamplingRegion::Shape::Cylinder;
-  long in_solid = 0, in_envelope = 0;
+  // The hull is computed for every body or for none (a cluster that is not a box lattice).
+  const bool with_hull = std::all_of(shapes.begin(), shapes.end(), [](const ShapeGeometry& g) {
+    return std::isfinite(g.hull_volume);
+  });
+  long in_solid = 0, in_hull = 0, in_union = 0;
 #pragma omp parallel for num_threads(threads > 0 ? threads : omp_get_max_threads()) schedule(static) \
-    reduction(+ : in_solid, in_envelope)
+    reduction(+ : in_solid, in_hull, in_union)
   for (long c = 0; c < chunks; ++c) {
     // The chunk's stream starts at a hash of (seed, chunk), far from every other chunk's in the 2^64 cycle.
     SplitMix mix{settings.seed};
@@ -70,23 +74,28 @@ PackingDensity packingDensity(const Snapshot& snapshot, const SamplingRegion& re
         p.y() = region.lo.y() + (region.hi.y() - region.lo.y()) * rng.uniform();
       }
       p.z() = region.lo.z() + (region.hi.z() - region.lo.z()) * rng.uniform();
-      bool solid = false, envelope = false;
+      bool solid = false, hull = false, sphere_union = false;
       for (int e : grid.candidates(p)) {
         const PlacedBody& b = bodies[e];
         if ((p - b.centre).squaredNorm() > b.shape->reach * b.shape->reach) continue;
         if (!solid) solid = b.insideSolid(p);
-        if (!envelope) envelope = b.insideEnvelope(p);
-        if (solid && envelope) break;
+        if (!hull) hull = b.insideHull(p);
+        if (!sphere_union) sphere_union = b.insideSphereUnion(p);
+        if (solid && hull && sphere_union) break;
       }
       in_solid += solid;
-      in_envelope += envelope;
+      in_hull += hull;
+      in_union += sphere_union;
     }
   }
   result.samples = n;
   result.solid = static_cast<double>(in_solid) / n;
-  result.envelope = static_cast<double>(in_envelope) / n;
-  result.solid_error = std::sqrt(result.solid * (1 - result.solid) / n);
-  result.envelope_error = std::sqrt(result.envelope * (1 - result.envelope) / n);
+  result.sphere_union = static_cast<double>(in_union) / n;
+  result.hull = with_hull ? static_cast<double>(in_hull) / n : std::numeric_limits<double>::quiet_NaN();
+  const auto error = [n](double f) { return std::isfinite(f) ? std::sqrt(f * (1 - f) / n) : 0.0; };
+  result.solid_error = error(result.solid);
+  result.hull_error = error(result.hull);
+  result.sphere_union_error = error(result.sphere_union);
   return result;
 }
 

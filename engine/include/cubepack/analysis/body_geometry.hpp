@@ -1,7 +1,9 @@
 #pragma once
-// The geometry of a body as the analysis sees it: its true solid (a box for a cube or cuboid, a ball for a
-// sphere, the union of the element spheres for a sphere cluster) and its sphere envelope (the union of all its
-// element spheres, interior ones included), placed by the body's pose.
+// The geometry of a body as the analysis sees it, placed by the body's pose, as three volumes:
+// - its true solid (a box for a cube or cuboid, a ball for a sphere, the union of the element spheres for a
+//   sphere cluster);
+// - the convex hull of its element spheres (for a cube, the rounded cube that just fits the true one);
+// - the union of its element spheres, interior ones included.
 #include <vector>
 
 #include "cubepack/snapshot.hpp"
@@ -17,8 +19,15 @@ struct ShapeGeometry {
   Vec3 solid_centre = Vec3::Zero();  ///< centre of the box or ball relative to the centre of mass (m)
   std::vector<Vec3> sphere_centres;  ///< element sphere centres relative to the centre of mass, shape frame (m)
   std::vector<double> sphere_radii;  ///< (m)
-  double reach = 0;                  ///< largest distance from the centre of mass to a point of solid or envelope (m)
+  double reach = 0;                  ///< largest distance from the centre of mass to a point of any of the three volumes (m)
   double volume = 0;                 ///< volume of the true solid (m^3)
+  /// The hull of equal element spheres whose centres fill a box (every lattice of a cube, cuboid or sphere):
+  /// the points within hull_radius of the box of half edges hull_core_half about hull_centre. NaN volume
+  /// for any other cluster, whose hull the analysis does not compute.
+  Vec3 hull_centre = Vec3::Zero();     ///< centre of the centres' box relative to the centre of mass (m)
+  Vec3 hull_core_half = Vec3::Zero();  ///< half edges of the box the sphere centres span (m)
+  double hull_radius = 0;              ///< the element spheres' radius (m)
+  double hull_volume = 0;              ///< exact volume of the hull (m^3); NaN when it is not a rounded box
   double length = 0;                 ///< the length a: the cube edge, else the solid's bounding diameter (m)
 };
 
@@ -37,8 +46,10 @@ struct PlacedBody {
 
   /// Whether world point p lies in the true solid (point in box in the shape frame, etc.).
   bool insideSolid(const Vec3& p) const;
+  /// Whether world point p lies in the convex hull of the element spheres (false when it is not computed).
+  bool insideHull(const Vec3& p) const;
   /// Whether world point p lies in any element sphere.
-  bool insideEnvelope(const Vec3& p) const;
+  bool insideSphereUnion(const Vec3& p) const;
   /// Height of the highest point of the true solid on the vertical line through (x, y) (m); -infinity if none.
   double topOnVerticalLine(double x, double y) const;
 };

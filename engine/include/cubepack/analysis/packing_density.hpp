@@ -1,6 +1,7 @@
 #pragma once
-// Packing density (docs/physics.md §6): the solid fraction of the sampling region by point sampling against the true
-// particle solids and against their sphere envelopes; and the whole-bed density.
+// Packing density (docs/physics.md §6): the solid fraction of the sampling region by point sampling against three
+// volumes of each particle (the true solid, the convex hull of its element spheres, their union); and the
+// whole-bed density.
 #include <cstdint>
 
 #include "cubepack/analysis/sampling_region.hpp"
@@ -16,8 +17,10 @@ struct DensitySettings {
 struct PackingDensity {
   double solid = 0;            ///< fraction of points inside a true solid (cube of edge a): the headline (-)
   double solid_error = 0;      ///< its standard error sqrt(p(1-p)/n) (-)
-  double envelope = 0;         ///< fraction of points inside an element sphere of some body (-)
-  double envelope_error = 0;   ///< (-)
+  double hull = 0;             ///< fraction inside the convex hull of some body's element spheres (-); NaN if not computed
+  double hull_error = 0;       ///< (-)
+  double sphere_union = 0;     ///< fraction of points inside an element sphere of some body (-)
+  double sphere_union_error = 0;  ///< (-)
   long samples = 0;            ///< n, the points drawn (-)
   double region_volume = 0;    ///< (m^3)
 };

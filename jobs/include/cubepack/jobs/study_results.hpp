@@ -21,7 +21,7 @@ enum class MemberStatus { Queued, Running, Done, Failed, Cancelled };
 [[nodiscard]] const char* memberStatusName(MemberStatus status);
 
 /// The quantities of a member, in the order of members.csv's columns (densities true cube unless named
-/// envelope or whole_bed; fractions of the touching cube pairs; p4_random the cubatic order of as many
+/// hull, sphere_union or whole_bed; fractions of the touching cube pairs; p4_random the cubatic order of as many
 /// randomly oriented cubes may show, see p4RandomLimit).
 [[nodiscard]] const std::vector<std::string>& memberQuantityNames();
 /// The index of quantity `name` in memberQuantityNames(); throws std::out_of_range for an unknown name.
