@@ -73,8 +73,10 @@ TEST_F(PackingCli, ValidatePrintsTheFilledJobWithEverySection) {
   EXPECT_EQ(j["particle"], json::parse(R"({"count": 40, "shape": "cube", "side": 0.01, "spheres_per_edge": 4,
                                             "sphere_radius": 0.0016666666666666668})"));
   EXPECT_EQ(j["container"], json::parse(R"({"type": "box", "width": 0.1, "depth": 0.1, "floor_z": 0.0})"));
-  EXPECT_EQ(j["pour"], json::parse(R"({"fill_fraction": 0.25, "floor_gap": 0.5, "drop_speed": 0.0,
-                                        "settle_energy": 1e-6, "min_time": 0.2, "max_time": 20.0})"));
+  EXPECT_EQ(j["pour"], json::parse(R"({"method": "column", "fill_fraction": 0.25, "floor_gap": 0.5, "drop_speed": 0.0,
+                                        "drop_height": 2.0, "batch_height": 2.0, "batch_energy": 0.1,
+                                        "batch_max_time": 1.0, "settle_energy": 1e-6, "min_time": 0.2,
+                                        "max_time": 20.0})"));
   EXPECT_EQ(j["vibration"]["axis"], "z");
   EXPECT_EQ(j["vibration"]["frequency"], 50.0);
   EXPECT_EQ(j["vibration"]["gamma"], 2.0);
@@ -135,6 +137,15 @@ TEST_F(PackingCli, BadPackingInputsExit2NamingTheField) {
       {{{"particle", {{"count", 2.5}}}}, "particle.count: expected an integer"},
       {{{"particle", {{"spheres_per_edge", 1}}}}, "particle.spheres_per_edge: must lie in [2, 20]"},
       {{{"pour", {{"fill_fraction", 0.9}}}}, "pour.fill_fraction: must lie in (0, 0.5]"},
+      {{{"pour", {{"method", "rain"}}}}, R"(pour.method: expected "column" or "batches")"},
+      {{{"pour", {{"drop_height", -1}}}},
+       "pour.drop_height: must lie in [0, 1000] particle sizes (the gap between the bed top and a batch)"},
+      {{{"pour", {{"batch_height", 0.5}}}},
+       "pour.batch_height: must lie in [1, 1000] particle sizes (a batch's layer must hold a particle)"},
+      {{{"pour", {{"batch_energy", 0}}}},
+       "pour.batch_energy: must be > 0 (the kinetic energy per particle, in m g a, below which the next batch is "
+       "released)"},
+      {{{"pour", {{"batch_max_time", 0}}}}, "pour.batch_max_time: must be > 0 s (the longest wait between batches)"},
       {{{"relax", {{"min_time", 1}, {"max_time", 0.5}}}}, "relax.max_time: must be > 0 and >= min_time"},
       {{{"output", {{"probe_samples", 5}}}}, "output.probe_samples: must be >= 100"},
       {{{"output", {{"snapshots_every_cycles", -1}}}},

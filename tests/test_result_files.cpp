@@ -205,7 +205,9 @@ const PackingRun& sharedRun() {
 TEST(CheckpointFile, RoundTripIsBitwiseExact) {
   const test_support::TempFolder dir;
   const PackingRun& run = sharedRun();
-  const Checkpoint& original = run.checkpoint;
+  Checkpoint original = run.checkpoint;
+  original.protocol.batches_released = 3;  // as a pour in batches leaves it (the run's own is a column)
+  original.protocol.batch_release_time = 0.1234;
   // The state is worth checkpointing: vibrating, with bodies touching each other and the walls.
   ASSERT_EQ(original.protocol.phase, Phase::Vibrate);
   ASSERT_FALSE(original.dynamics.pair_history.empty());
@@ -223,6 +225,8 @@ TEST(CheckpointFile, RoundTripIsBitwiseExact) {
   EXPECT_TRUE(sameBits(read.protocol.vibration_start, original.protocol.vibration_start));
   EXPECT_TRUE(sameBits(read.protocol.vibration_end, original.protocol.vibration_end));
   EXPECT_EQ(read.protocol.settle_timed_out, original.protocol.settle_timed_out);
+  EXPECT_EQ(read.protocol.batches_released, original.protocol.batches_released);
+  EXPECT_TRUE(sameBits(read.protocol.batch_release_time, original.protocol.batch_release_time));
   expectSameDynamics(read.dynamics, original.dynamics);
   ASSERT_EQ(read.series.size(), original.series.size());
   for (std::size_t k = 0; k < read.series.size(); ++k) expectSameRecord(read.series[k], original.series[k]);

@@ -49,25 +49,65 @@ bool overlap(const Solid& a, const Solid& b) {
   return a.box && b.box ? boxesOverlap(a, b) : true;
 }
 
+// The solid a shape is tested as, in its own frame: half-sides of its box, or its bounding sphere.
+struct SolidModel {
+  bool box = false;
+  Vec3 half;
+  double radius = 0;  // bounding radius
+  double volume = 0;
+};
+
+SolidModel solidModel(const ShapeTemplate& shape) {
+  SolidModel s;
+  s.box = shape.spec.type == ShapeSpec::Type::Cube || shape.spec.type == ShapeSpec::Type::Cuboid;
+  s.half = s.box ? Vec3(0.5 * shape.spec.sides) : Vec3::Constant(shape.bounding_radius);
+  s.radius = s.box ? s.half.norm() : shape.bounding_radius;
+  s.volume = s.box ? shape.spec.sides.prod() : 4.0 / 3.0 * kPi * std::pow(s.radius, 3);
+  return s;
+}
+
+double slabHeight(const SolidModel& solid, const InsertionRegion& region) {
+  return region.slab_height > 0 ? region.slab_height : 2 * solid.radius;
+}
+
+int slabCapacity(const SolidModel& solid, const InsertionRegion& region) {
+  const Vec3 size = region.hi - region.lo;
+  const double section = region.cylinder_radius > 0 ? kPi * region.cylinder_radius * region.cylinder_radius
+                                                    : size.x() * size.y();
+  return std::max(1, int(region.fill_fraction * section * slabHeight(solid, region) / solid.volume));
+}
+
 }  // namespace
+
+int slabCapacity(const ShapeTemplate& shape, const InsertionRegion& region) {
+  return slabCapacity(solidModel(shape), region);
+}
+
+VerticalExtent verticalExtent(const ShapeTemplate& shape, const Vec3& position, const Quat& orientation) {
+  const SolidModel solid = solidModel(shape);
+  // A box is placed by its geometric centre, other shapes by their bounding sphere about the centre of mass.
+  if (!solid.box) return {position.z() - solid.radius, position.z() + solid.radius};
+  const Vec3 centre = position - orientation * shape.shape_centre;
+  const double extent = orientation.toRotationMatrix().row(2).cwiseAbs().dot(solid.half);
+  return {centre.z() - extent, centre.z() + extent};
+}
 
 std::vector<BodyInit> randomInsertion(const ShapeTemplate& shape, int shape_id, int count,
                                       const InsertionRegion& region, std::mt19937_64& rng) {
-  const bool box = shape.spec.type == ShapeSpec::Type::Cube || shape.spec.type == ShapeSpec::Type::Cuboid;
-  const Vec3 half = box ? Vec3(0.5 * shape.spec.sides) : Vec3::Constant(shape.bounding_radius);
-  const double radius = box ? half.norm() : shape.bounding_radius;
-  const double body_volume = box ? shape.spec.sides.prod() : 4.0 / 3.0 * kPi * std::pow(radius, 3);
+  const SolidModel solid = solidModel(shape);
+  const bool box = solid.box;
+  const Vec3 half = solid.half;
+  const double radius = solid.radius;
   const Vec3 size = region.hi - region.lo;
   if (size.x() < 2 * half.minCoeff() || size.y() < 2 * half.minCoeff())
     throw std::invalid_argument("insertion region narrower than a particle");
 
-  // Bodies go in slab by slab, each slab one bounding diameter tall; accepted bodies are kept in a hash grid
-  // of bounding-diameter cells, so each trial looks at a few neighbours only.
-  const double slab = 2 * radius;
+  // Bodies go in slab by slab, each slab one bounding diameter tall unless the region says otherwise; accepted
+  // bodies are kept in a hash grid of bounding-diameter cells, so each trial looks at a few neighbours only.
+  const double slab = slabHeight(solid, region);
   const bool round = region.cylinder_radius > 0;
   const Vec3 axis_centre = 0.5 * (region.lo + region.hi);
-  const double section = round ? kPi * region.cylinder_radius * region.cylinder_radius : size.x() * size.y();
-  const int per_slab = std::max(1, int(region.fill_fraction * section * slab / body_volume));
+  const int per_slab = slabCapacity(solid, region);
   const double cell = 2 * radius;
   std::unordered_map<long long, std::vector<int>> grid;
   auto key = [&](long long i, long long j, long long k) { return (k * 4096 + j) * 4096 + i; };

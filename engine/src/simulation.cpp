@@ -86,6 +86,18 @@ int Simulation::addBody(const BodyInit& body) {
   return b;
 }
 
+void Simulation::addBodiesInFlight(const std::vector<BodyInit>& added) {
+  const bool forces_were_current = s_->forces_current;
+  for (const BodyInit& body : added) {
+    const int b = addBody(body);
+    Bodies& bodies = s_->bodies;
+    bodies.F_contact[b] = Vec3::Zero();
+    bodies.F[b] = bodies.F_contact[b] + s_->model.settings.gravity / bodies.inv_mass[b];  // as the force sum has it
+    bodies.T[b] = Vec3::Zero();
+  }
+  s_->forces_current = forces_were_current;
+}
+
 namespace {
 SinusoidalMotion checkedMotion(SinusoidalMotion m) {
   if (m.amplitude != 0) {

@@ -40,6 +40,11 @@ double pourMaxSpeed(const PackingJob& job, double insertion_height) {
   return std::max(fall, 2 * shake);
 }
 
+double freeFallTime(const PourSettings& pour, double g, double height) {
+  const double v0 = pour.drop_speed;
+  return (std::sqrt(v0 * v0 + 2 * g * std::max(0.0, height)) - v0) / g;
+}
+
 namespace {
 
 // The particle size a: the cube's edge, or the bounding diameter of other shapes.
@@ -49,12 +54,9 @@ double lengthScale(const ShapeTemplate& t) {
   return 2 * t.bounding_radius;
 }
 
-Simulation buildSimulation(PackingJob& job) {
-  if (job.count < 1) throw std::invalid_argument("particle.count: must be >= 1");
-  const ShapeTemplate shape = makeTemplate(job.particle, job.simulation.material.density, job.mass_model);
-  const double a = lengthScale(shape);
+// The section of the container a batch of the pour goes into, from height `base` (m) up.
+InsertionRegion pourRegion(const PackingJob& job, double a, double base) {
   const ContainerSpec& c = job.container;
-
   InsertionRegion region;
   if (c.type == ContainerSpec::Type::Cylinder) {
     region.lo = Vec3(-c.diameter / 2, -c.diameter / 2, 0);
@@ -64,16 +66,55 @@ Simulation buildSimulation(PackingJob& job) {
     region.lo = Vec3(-c.width / 2, -c.depth / 2, 0);
     region.hi = Vec3(c.width / 2, c.depth / 2, 0);
   }
-  region.lo.z() = region.hi.z() = c.floor_z + job.pour.floor_gap * a;
+  region.lo.z() = region.hi.z() = base;
   region.fill_fraction = job.pour.fill_fraction;
+  // A batch fills one slab of its layer's height, so that every lowest point lies within the layer.
+  if (job.pour.method == PourMethod::Batches) region.slab_height = job.pour.batch_height * a;
+  return region;
+}
+
+// The particles of a batch: the whole count in a column, else as many as fill one layer.
+int particlesPerBatch(const PackingJob& job, const ShapeTemplate& shape, double a) {
+  if (job.pour.method == PourMethod::Column) return job.count;
+  return std::min(job.count, slabCapacity(shape, pourRegion(job, a, 0)));
+}
+
+// Batch `batch`'s poses, its lowest points from `base` up. Each batch draws from its own stream of (seed, batch),
+// so a batch does not depend on when it is released; the column's one batch keeps the seed's own stream.
+std::vector<BodyInit> batchPoses(const PackingJob& job, const ShapeTemplate& shape, double a, int batch_size,
+                                 int batch, double base) {
+  const int count = std::min(batch_size, job.count - batch * batch_size);
   std::mt19937_64 rng(job.seed);
-  const std::vector<BodyInit> bodies = randomInsertion(shape, 0, job.count, region, rng);
-  double top = c.floor_z;
-  for (const BodyInit& b : bodies) top = std::max(top, b.position.z());
+  if (job.pour.method == PourMethod::Batches) {
+    std::seed_seq stream{static_cast<std::uint32_t>(job.seed), static_cast<std::uint32_t>(job.seed >> 32),
+                         static_cast<std::uint32_t>(batch)};
+    rng.seed(stream);
+  }
+  std::vector<BodyInit> bodies = randomInsertion(shape, 0, count, pourRegion(job, a, base), rng);
+  for (BodyInit& b : bodies) b.velocity = Vec3(0, 0, -job.pour.drop_speed);
+  return bodies;
+}
+
+// The simulation with its walls and the pour's first batch, the time step resolved into `job`.
+Simulation buildSimulation(PackingJob& job) {
+  if (job.count < 1) throw std::invalid_argument("particle.count: must be >= 1");
+  const ShapeTemplate shape = makeTemplate(job.particle, job.simulation.material.density, job.mass_model);
+  const double a = lengthScale(shape);
+  const ContainerSpec& c = job.container;
+  const bool column = job.pour.method == PourMethod::Column;
+  const double base = c.floor_z + (column ? job.pour.floor_gap : job.pour.drop_height) * a;
+  const std::vector<BodyInit> bodies = batchPoses(job, shape, a, particlesPerBatch(job, shape, a), 0, base);
+  // The fall that sets the time step: from the top of the column, or a batch's fall, whatever the count.
+  double fall = batchFallHeight(job.pour) * a;
+  if (column) {
+    double top = c.floor_z;
+    for (const BodyInit& b : bodies) top = std::max(top, b.position.z());
+    fall = top - c.floor_z;
+  }
 
   if (!(job.simulation.time_step > 0))
     job.simulation.time_step =
-        autoTimeStep({shape}, job.simulation.material, job.simulation.wall_material, pourMaxSpeed(job, top - c.floor_z));
+        autoTimeStep({shape}, job.simulation.material, job.simulation.wall_material, pourMaxSpeed(job, fall));
   if (c.type == ContainerSpec::Type::Periodic) {
     job.simulation.periodicity.periodic[0] = job.simulation.periodicity.periodic[1] = true;
     job.simulation.periodicity.lo = Vec3(-c.width / 2, -c.depth / 2, 0);
@@ -81,10 +122,7 @@ Simulation buildSimulation(PackingJob& job) {
   }
   Simulation sim(job.simulation);
   sim.addShape(shape);
-  for (BodyInit b : bodies) {
-    b.velocity = Vec3(0, 0, -job.pour.drop_speed);
-    sim.addBody(b);
-  }
+  for (const BodyInit& b : bodies) sim.addBody(b);
   sim.addWall(PlaneWall{Vec3(0, 0, c.floor_z), Vec3::UnitZ(), {}});
   if (c.type == ContainerSpec::Type::Box) {
     sim.addWall(PlaneWall{Vec3(-c.width / 2, 0, 0), Vec3::UnitX(), {}});
@@ -101,11 +139,37 @@ Simulation buildSimulation(PackingJob& job) {
 
 VibratedPacking::VibratedPacking(const PackingJob& job) : job_(job), sim_(buildSimulation(job_)) {
   length_scale_ = lengthScale(sim_.shape(0));
+  batch_size_ = particlesPerBatch(job_, sim_.shape(0), length_scale_);
+  batch_count_ = (job_.count + batch_size_ - 1) / batch_size_;
   const double period_steps = 1.0 / (job_.vibration.frequency * job_.simulation.time_step);
   progress_every_ = job_.progress_every > 0 ? job_.progress_every : std::max(1L, std::lround(period_steps / 10));
   pour_progress_every_ = job_.progress_every > 0
                              ? job_.progress_every
                              : std::max(1L, std::lround(kPourRecordInterval / job_.simulation.time_step));
+}
+
+double VibratedPacking::bedTop() const {
+  double top = job_.container.floor_z;
+  for (int b = 0; b < sim_.bodyCount(); ++b)
+    top = std::max(top, verticalExtent(sim_.shape(sim_.bodyShape(b)), sim_.position(b), sim_.orientation(b)).high);
+  return top;
+}
+
+// Batch `batch` into the running simulation, its lowest points from `base` up.
+void VibratedPacking::addBatch(int batch, double base) {
+  sim_.addBodiesInFlight(batchPoses(job_, particle(), length_scale_, batch_size_, batch, base));
+}
+
+// The next batch may go once the last one's free fall is over and the bed has calmed (its kinetic energy per
+// particle of that batch below batch_energy m g a), or batch_max_time after the last release regardless.
+bool VibratedPacking::batchReady() const {
+  const PourSettings& pour = job_.pour;
+  const double g = job_.simulation.gravity.norm();
+  const double since = sim_.time() - state_.batch_release_time;
+  if (since >= pour.batch_max_time) return true;
+  if (since < freeFallTime(pour, g, batchFallHeight(pour) * length_scale_)) return false;
+  const int last = std::min(batch_size_, job_.count - (state_.batches_released - 1) * batch_size_);
+  return sim_.kineticEnergy() / last < pour.batch_energy * particle().mass * g * length_scale_;
 }
 
 void VibratedPacking::enterPhase(Phase next) {
@@ -144,8 +208,8 @@ void VibratedPacking::applyContainerMotion() {
   sim_.setContainerMotion(motion);
 }
 
-bool VibratedPacking::settled(const SettleCriterion& c) const {
-  const double elapsed = sim_.time() - state_.phase_start;
+bool VibratedPacking::settled(const SettleCriterion& c, double since) const {
+  const double elapsed = sim_.time() - since;
   if (elapsed < c.min_time) return false;
   const double scale = particle().mass * job_.simulation.gravity.norm() * length_scale_;
   return sim_.kineticEnergy() / sim_.bodyCount() < c.energy * scale;
@@ -166,17 +230,29 @@ std::optional<ProgressRecord> VibratedPacking::advance(const std::function<bool(
     // Phase ends are checked every step for vibration (a time) and at the record cadence for settling (an
     // energy sum over all bodies).
     switch (state_.phase) {
-      case Phase::Pour:
-        if ((k == every && settled(job_.pour.settle)) || elapsed >= job_.pour.settle.max_time) {
-          state_.settle_timed_out |= elapsed >= job_.pour.settle.max_time;
+      case Phase::Pour: {
+        // Batches are released at the record cadence (the test sums the kinetic energy); the pour settles from
+        // the last release on.
+        if (state_.batches_released < batch_count_) {
+          if (k == every && batchReady()) {
+            addBatch(state_.batches_released, bedTop() + job_.pour.drop_height * length_scale_);
+            ++state_.batches_released;
+            state_.batch_release_time = sim_.time();
+          }
+          break;
+        }
+        const double settling = sim_.time() - state_.batch_release_time;
+        if ((k == every && settled(job_.pour.settle, state_.batch_release_time)) || settling >= job_.pour.settle.max_time) {
+          state_.settle_timed_out |= settling >= job_.pour.settle.max_time;
           enterPhase(Phase::Vibrate);
         }
         break;
+      }
       case Phase::Vibrate:
         if (sim_.time() >= state_.vibration_end - 0.5 * job_.simulation.time_step) enterPhase(Phase::Relax);
         break;
       case Phase::Relax:
-        if ((k == every && settled(job_.relax)) || elapsed >= job_.relax.max_time) {
+        if ((k == every && settled(job_.relax, state_.phase_start)) || elapsed >= job_.relax.max_time) {
           state_.settle_timed_out |= elapsed >= job_.relax.max_time;
           enterPhase(Phase::Done);
         }
@@ -219,6 +295,13 @@ analysis::PackingAnalysis VibratedPacking::analyze(const analysis::AnalysisSetti
 }
 
 void VibratedPacking::restore(const ProtocolState& protocol, const Simulation::DynamicState& dynamics) {
+  if (protocol.batches_released < 1 || protocol.batches_released > batch_count_ ||
+      protocol.batches_released < state_.batches_released)
+    throw std::invalid_argument("checkpoint holds " + std::to_string(protocol.batches_released) +
+                                " batches of the pour, the job " + std::to_string(batch_count_));
+  // The batches released by then, at any height: the checkpoint's dynamics put them where they were.
+  for (int batch = state_.batches_released; batch < protocol.batches_released; ++batch)
+    addBatch(batch, job_.container.floor_z);
   state_ = protocol;
   if (state_.vibration_start >= 0) applyContainerMotion();
   sim_.restoreDynamicState(dynamics);  // last: it also says whether the saved forces are current

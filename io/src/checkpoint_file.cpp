@@ -30,6 +30,8 @@ void writeCheckpointGroup(const H5::Group& group, const Checkpoint& checkpoint) 
   writeAttribute(protocol, "vibration_end", p.vibration_end, "s");
   writeAttribute(protocol, "settle_timed_out", static_cast<int>(p.settle_timed_out));
   writeAttribute(protocol, "steps_since_record", p.steps_since_record);
+  writeAttribute(protocol, "batches_released", static_cast<long>(p.batches_released));
+  writeAttribute(protocol, "batch_release_time", p.batch_release_time, "s");
 
   const H5::Group dynamics = group.createGroup("dynamics");
   const Simulation::DynamicState& d = checkpoint.dynamics;
@@ -77,6 +79,10 @@ Checkpoint readCheckpointGroup(const H5::Group& group) {
   p.settle_timed_out = readLongAttribute(protocol, "settle_timed_out") != 0;
   // Checkpoints written before a stop could fall between two records have none: they sit on a record.
   p.steps_since_record = protocol.attrExists("steps_since_record") ? readLongAttribute(protocol, "steps_since_record") : 0;
+  // Checkpoints written before the pour in batches have none: their pour was one column batch, released at 0.
+  p.batches_released =
+      protocol.attrExists("batches_released") ? static_cast<int>(readLongAttribute(protocol, "batches_released")) : 1;
+  p.batch_release_time = protocol.attrExists("batch_release_time") ? readDoubleAttribute(protocol, "batch_release_time") : 0;
 
   const H5::Group dynamics = group.openGroup("dynamics");
   Simulation::DynamicState& d = checkpoint.dynamics;

@@ -361,10 +361,21 @@ void readSettle(Reader& r, const json& j, const std::string& path, SettleCriteri
 }
 
 void readPour(Reader& r, const json& j, const std::string& path, PourSettings& p) {
-  if (!r.object(j, path, {"fill_fraction", "floor_gap", "drop_speed", "settle_energy", "min_time", "max_time"})) return;
+  if (!r.object(j, path, {"method", "fill_fraction", "floor_gap", "drop_speed", "drop_height", "batch_height",
+                          "batch_energy", "batch_max_time", "settle_energy", "min_time", "max_time"}))
+    return;
+  if (auto name = r.member(j, "method", path, &Reader::string)) {
+    if (*name == "column") p.method = PourMethod::Column;
+    else if (*name == "batches") p.method = PourMethod::Batches;
+    else r.fail(at(path, "method"), R"(expected "column" or "batches")");
+  }
   if (auto v = r.member(j, "fill_fraction", path, &Reader::number)) p.fill_fraction = *v;
   if (auto v = r.member(j, "floor_gap", path, &Reader::number)) p.floor_gap = *v;
   if (auto v = r.member(j, "drop_speed", path, &Reader::number)) p.drop_speed = *v;
+  if (auto v = r.member(j, "drop_height", path, &Reader::number)) p.drop_height = *v;
+  if (auto v = r.member(j, "batch_height", path, &Reader::number)) p.batch_height = *v;
+  if (auto v = r.member(j, "batch_energy", path, &Reader::number)) p.batch_energy = *v;
+  if (auto v = r.member(j, "batch_max_time", path, &Reader::number)) p.batch_max_time = *v;
   readSettle(r, j, path, p.settle);
 }
 
@@ -638,6 +649,13 @@ void checkPacking(Checker& c, const PackingJobConfig& packing, const Vec3& gravi
   c.require(p.pour.fill_fraction > 0 && p.pour.fill_fraction <= 0.5, "pour.fill_fraction", "must lie in (0, 0.5]");
   c.require(p.pour.floor_gap >= 0, "pour.floor_gap", "must be >= 0");
   c.require(p.pour.drop_speed >= 0, "pour.drop_speed", "must be >= 0");
+  c.require(p.pour.drop_height >= 0 && p.pour.drop_height <= 1000, "pour.drop_height",
+            "must lie in [0, 1000] particle sizes (the gap between the bed top and a batch)");
+  c.require(p.pour.batch_height >= 1 && p.pour.batch_height <= 1000, "pour.batch_height",
+            "must lie in [1, 1000] particle sizes (a batch's layer must hold a particle)");
+  c.require(p.pour.batch_energy > 0, "pour.batch_energy",
+            "must be > 0 (the kinetic energy per particle, in m g a, below which the next batch is released)");
+  c.require(p.pour.batch_max_time > 0, "pour.batch_max_time", "must be > 0 s (the longest wait between batches)");
   checkSettle(c, p.pour.settle, "pour");
   checkSettle(c, p.relax, "relax");
   checkVibration(c, packing, gravity);
@@ -865,6 +883,11 @@ json packingJson(const PackingJobConfig& config) {
   pour["fill_fraction"] = p.pour.fill_fraction;
   pour["floor_gap"] = p.pour.floor_gap;
   pour["drop_speed"] = p.pour.drop_speed;
+  pour["method"] = p.pour.method == PourMethod::Batches ? "batches" : "column";
+  pour["drop_height"] = p.pour.drop_height;
+  pour["batch_height"] = p.pour.batch_height;
+  pour["batch_energy"] = p.pour.batch_energy;
+  pour["batch_max_time"] = p.pour.batch_max_time;
   const VibrationSettings& v = p.vibration;
   const VibrationGiven given = config.vibration_input.given;
   json vibration = {{"axis", axisName(v.axis)}, {"phases", {v.phases[0], v.phases[1], v.phases[2]}}};

@@ -16,11 +16,14 @@ JobCost estimateCost(const PackingJobConfig& config) {
   cost.surface_spheres = static_cast<long>(shape.surfaceCount()) * job.count;
   cost.memory_bytes = kProcessBytes + kBytesPerSurfaceSphere * static_cast<double>(cost.surface_spheres);
   cost.time_step = packing.job().simulation.time_step;
-  // The bed falls from the top of the insertion region, then settles for at least pour.min_time.
+  // The bed falls from the top of the insertion region (each batch its own fall, one after the other), then
+  // settles for at least pour.min_time.
   double top = 0;
   for (const Vec3& x : packing.snapshot().position) top = std::max(top, x.z() - job.container.floor_z);
   const double g = job.simulation.gravity.norm();
-  const double fall = g > 0 ? std::sqrt(2 * top / g) : 0;
+  double fall = g > 0 ? std::sqrt(2 * top / g) : 0;
+  if (job.pour.method == PourMethod::Batches && g > 0)
+    fall = packing.batchCount() * freeFallTime(job.pour, g, batchFallHeight(job.pour) * packing.particleSize());
   cost.simulated_time = fall + job.pour.settle.min_time + job.vibration.duration() + job.relax.min_time;
   cost.steps = cost.simulated_time / cost.time_step;
   cost.sphere_steps = cost.steps * static_cast<double>(cost.surface_spheres);

@@ -70,6 +70,11 @@ class Simulation {
 
   int addShape(const ShapeTemplate& shape);
   int addBody(const BodyInit& body);
+  /// Add bodies to a running simulation (a pour in batches) without evaluating the forces again: that would
+  /// advance every existing contact's tangential history a second time within one step. The bodies already
+  /// there keep their forces; each new one starts with gravity alone, its contacts (it should have none) acting
+  /// from the next step, when the lists are rebuilt to take it in.
+  void addBodiesInFlight(const std::vector<BodyInit>& bodies);
   int addWall(const PlaneWall& wall);
   int addWall(const CylinderWall& wall);
   /// Move every wall with the container (on top of each wall's own motion).

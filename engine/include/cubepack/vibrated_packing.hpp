@@ -22,11 +22,23 @@ struct SettleCriterion {
   double max_time = 20;    ///< (s)
 };
 
+/// How the particles are poured (docs/physics.md §5).
+enum class PourMethod {
+  Column,   ///< all at once, into one column whose height grows with the count
+  Batches,  ///< layer by layer, each just above the bed, so the impact speed does not grow with the count
+};
+
 struct PourSettings {
+  PourMethod method = PourMethod::Column;
   double fill_fraction = 0.25;   ///< solid fraction of the insertion region (-)
-  double floor_gap = 0.5;        ///< lowest insertion height above the floor, in particle sizes a (-)
+  double floor_gap = 0.5;        ///< column: lowest insertion height above the floor, in particle sizes a (-)
   double drop_speed = 0;         ///< initial downward speed of the inserted particles (m/s)
-  SettleCriterion settle;
+  double drop_height = 2;        ///< batches: gap between the bed top and a batch's lowest point, in a (-)
+  double batch_height = 2;       ///< batches: height of the layer each batch fills, in a (-)
+  double batch_energy = 0.1;     ///< batches: the next is released below this kinetic energy per particle of
+                                 ///< the last batch, in m g a (-), once that batch's free fall is over
+  double batch_max_time = 1;     ///< batches: released anyway this long after the last one (s)
+  SettleCriterion settle;        ///< after the last batch's release
 };
 
 enum class VibrationAxis { X, Y, Z, XYZ };
@@ -89,6 +101,8 @@ struct ProtocolState {
   double vibration_end = -1;         ///< time it stops (s)
   bool settle_timed_out = false;     ///< a phase ended at its max_time, not settled
   long steps_since_record = 0;       ///< steps taken towards the next progress record (a stop may come between)
+  int batches_released = 1;          ///< batches of the pour in the simulation (a column pour is one batch)
+  double batch_release_time = 0;     ///< time the last of them was released (s)
 };
 
 class VibratedPacking {
@@ -111,6 +125,9 @@ class VibratedPacking {
   const Simulation& simulation() const { return sim_; }
   const ShapeTemplate& particle() const { return sim_.shape(0); }
   long progressEvery() const { return progress_every_; }          ///< steps between records, after the pour
+  double particleSize() const { return length_scale_; }           ///< the particle size a (m)
+  int batchCount() const { return batch_count_; }                  ///< batches of the pour (1 for a column)
+  int batchSize() const { return batch_size_; }                    ///< particles of each but perhaps the last
   Snapshot snapshot() const;
   analysis::PackingAnalysis analyze(const analysis::AnalysisSettings& settings) const;
 
@@ -120,7 +137,10 @@ class VibratedPacking {
  private:
   void enterPhase(Phase next);
   void applyContainerMotion();
-  bool settled(const SettleCriterion& c) const;
+  bool settled(const SettleCriterion& c, double since) const;
+  bool batchReady() const;
+  double bedTop() const;
+  void addBatch(int batch, double base);
 
   PackingJob job_;
   Simulation sim_;
@@ -128,6 +148,8 @@ class VibratedPacking {
   long progress_every_ = 1;
   long pour_progress_every_ = 1;
   double length_scale_ = 0;
+  int batch_count_ = 1;
+  int batch_size_ = 0;
 };
 
 /// Fill in the third of amplitude, frequency and gamma from the two `given`, for gravity g (m/s^2). The job's
@@ -137,5 +159,12 @@ void resolveVibration(VibrationSettings& v, double g, VibrationGiven given);
 /// The largest speed a pour and vibration reach, for the automatic time step (m/s): the larger of the fall
 /// from the top of the insertion region and twice the container's peak speed.
 [[nodiscard]] double pourMaxSpeed(const PackingJob& job, double insertion_height);
+
+/// The height a batch of a pour in batches falls, its lowest point onto the bed top: drop_height +
+/// batch_height, in particle sizes a (-).
+[[nodiscard]] inline double batchFallHeight(const PourSettings& pour) { return pour.drop_height + pour.batch_height; }
+
+/// How long a body takes to fall `height` (m) from the pour's drop speed under gravity g (s).
+[[nodiscard]] double freeFallTime(const PourSettings& pour, double g, double height);
 
 }  // namespace cubepack
