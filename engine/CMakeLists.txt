@@ -13,6 +13,7 @@ add_library(cubepack_engine
   src/sphere_positions.cpp
   src/contact_list.cpp
   src/contact_forces.cpp
+  src/pair_damping.cpp
   src/thread_team.cpp
   src/random_insertion.cpp
   src/snapshot.cpp

@@ -17,6 +17,7 @@ struct Contact {
   Vec3 normal;
   double overlap, R_bar, m_bar;
   Vec3 v_rel, w_rel, history;
+  double damping;  // the dashpots' factor: 1 (element scope) or a share of a body pair
 };
 
 std::vector<Contact> randomContacts(int count) {
@@ -33,6 +34,7 @@ std::vector<Contact> randomContacts(int count) {
     c.v_rel = Vec3(u(rng), u(rng), u(rng)) * (i % 3 == 0 ? 1.0 : 0.01);
     c.w_rel = i % 5 == 0 ? Vec3(Vec3::Zero()) : Vec3(Vec3(u(rng), u(rng), u(rng)) * 10);
     c.history = i % 4 == 0 ? Vec3(Vec3::Zero()) : Vec3(Vec3(u(rng), u(rng), u(rng)) * (i % 2 ? 1e-5 : 1e-7));
+    c.damping = i % 6 == 0 ? 1.0 : 0.5 * (1.01 + u(rng));
   }
   return out;
 }
@@ -45,7 +47,7 @@ Result inLane(const std::vector<Contact>& all, int i, int lane, int shift, const
   ContactLanes k;
   for (int l = 0; l < 4; ++l) {
     const Contact& c = all[l == lane ? i : (i + 7 * l + shift) % all.size()];
-    k.set(l, c.normal, c.overlap, c.R_bar, c.m_bar, c.v_rel, c.w_rel, c.history);
+    k.set(l, c.normal, c.overlap, c.R_bar, c.m_bar, c.v_rel, c.w_rel, c.history, c.damping);
   }
   ContactLanesOut o;
   evaluateContactLanes(k, p, dt, o);
@@ -74,6 +76,7 @@ TEST(ContactLanes, AgreeWithTheReferenceLawAndDoNotDependOnTheLane) {
       k.m_bar = c.m_bar;
       k.v_rel = c.v_rel;
       k.w_rel = c.w_rel;
+      k.damping = c.damping;
       Vec3 history = c.history;
       const ContactForce f = evaluateContact(k, p, dt, history);
       const double scale_f = f.force.norm() + 1e-300, scale_t = history.norm() + 1e-300;

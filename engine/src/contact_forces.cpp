@@ -78,7 +78,7 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
     const Vec3 arm_i = point - bodies.x[bi], arm_j = (spheres.pos[j] - bodies.x[bj]) + (point - spheres.pos[i] - d);
     batch.lanes(l).set(l & 3, normal, overlap, ri * rj / (ri + rj), 1.0 / (bodies.inv_mass[bi] + bodies.inv_mass[bj]),
                 bodies.v[bj] + bodies.w[bj].cross(arm_j) - bodies.v[bi] - bodies.w[bi].cross(arm_i),
-                bodies.w[bi] - bodies.w[bj], pairs.history[p]);
+                bodies.w[bi] - bodies.w[bj], pairs.history[p], m.particle_pair.damping_per_pair ? pairs.damping[p] : 1.0);
     batch.index[l] = p;
     batch.arm_i[l] = arm_i;
     batch.arm_j[l] = arm_j;
@@ -111,7 +111,7 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
     const Vec3 arm = point - bodies.x[b];
     const int l = batch.count++;
     batch.lanes(l).set(l & 3, normal, overlap, r, 1.0 / bodies.inv_mass[b], walls.velocity[wall] - bodies.v[b] - bodies.w[b].cross(arm),
-                bodies.w[b], contacts.history[c]);
+                bodies.w[b], contacts.history[c], m.wall_pair.damping_per_pair ? contacts.damping[c] : 1.0);
     batch.index[l] = c;
     batch.arm_i[l] = arm;
     batch.overlap[l] = overlap;
@@ -180,6 +180,8 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
     int bad = 0;
   };
   Slot slots[ThreadTeam::kMaxSize];
+  if (m.particle_pair.damping_per_pair || m.wall_pair.damping_per_pair)
+    pairDampingShares(m, bodies, spheres, pairs, wall_contacts, walls, team);
   // One team for the whole stage: the contact laws of pairs and walls (no barrier between them), one barrier,
   // then the per-body sums and kicks.
   forEachMember(team, members, [&](int t, int nt) {

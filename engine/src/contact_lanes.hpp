@@ -39,9 +39,11 @@ struct ContactLanes {
   Lane4 vx, vy, vz;     ///< velocity of j relative to i at the contact point (m/s)
   Lane4 wx, wy, wz;     ///< angular velocity of i minus that of j (rad/s)
   Lane4 tx, ty, tz;     ///< tangential history delta_t (m): in, and out advanced as evaluateContact does
+  Lane4 damping;        ///< factor on both dashpots (ContactKinematics::damping)
 
   /// Lane l from one contact.
-  void set(int l, const Vec3& n, double delta, double R, double m, const Vec3& v, const Vec3& w, const Vec3& t) {
+  void set(int l, const Vec3& n, double delta, double R, double m, const Vec3& v, const Vec3& w, const Vec3& t,
+           double damping_factor = 1) {
     nx[l] = n.x(); ny[l] = n.y(); nz[l] = n.z();
     overlap[l] = delta;
     R_bar[l] = R;
@@ -49,11 +51,12 @@ struct ContactLanes {
     vx[l] = v.x(); vy[l] = v.y(); vz[l] = v.z();
     wx[l] = w.x(); wy[l] = w.y(); wz[l] = w.z();
     tx[l] = t.x(); ty[l] = t.y(); tz[l] = t.z();
+    damping[l] = damping_factor;
   }
   /// Lanes from..3 as copies of lane 0, so that unused lanes compute something finite.
   void pad(int from) {
     for (int l = from; l < 4; ++l) {
-      Lane4* fields[] = {&nx, &ny, &nz, &overlap, &R_bar, &m_bar, &vx, &vy, &vz, &wx, &wy, &wz, &tx, &ty, &tz};
+      Lane4* fields[] = {&nx, &ny, &nz, &overlap, &R_bar, &m_bar, &vx, &vy, &vz, &wx, &wy, &wz, &tx, &ty, &tz, &damping};
       for (Lane4* f : fields) (*f)[l] = (*f)[0];
     }
   }
@@ -76,7 +79,7 @@ inline void evaluateContactLanes(ContactLanes& k, const PairParameters& p, doubl
   // Normal: Hertz with the delta^(1/4) dashpot; the normal force never pulls.
   const Lane4 F_cn = (4.0 / 3.0) * p.E_star * a * k.overlap;
   const Lane4 v_n = k.vx * k.nx + k.vy * k.ny + k.vz * k.nz;
-  const Lane4 eta_n = p.c_n * sqrt4(12.0 * k.m_bar * p.E_star * a);
+  const Lane4 eta_n = p.c_n * sqrt4(12.0 * k.m_bar * p.E_star * a) * k.damping;
   const Lane4 F_raw = F_cn - eta_n * v_n;
   const Lane4 F_n = select4(F_raw, zero, F_raw > zero);
   Lane4 fx = -F_n * k.nx, fy = -F_n * k.ny, fz = -F_n * k.nz;
@@ -115,7 +118,7 @@ inline void evaluateContactLanes(ContactLanes& k, const PairParameters& p, doubl
     const Lane4 one_minus = one - len / dt_max;
     const Lane4 root = sqrt4(select4(one_minus, zero, partial));
     const Lane4 F_ct = p.mu_s * F_cn * (one - one_minus * root);
-    const Lane4 eta_t = p.c_t * sqrt4(6.0 * p.mu_s * k.m_bar * F_cn * root / dt_max);
+    const Lane4 eta_t = p.c_t * sqrt4(6.0 * p.mu_s * k.m_bar * F_cn * root / dt_max) * k.damping;
     Lane4 ptx = F_ct * (tx / len) + eta_t * vtx, pty = F_ct * (ty / len) + eta_t * vty,
           ptz = F_ct * (tz / len) + eta_t * vtz;
     const Lane4 pt_len = sqrt4(ptx * ptx + pty * pty + ptz * ptz);

@@ -14,7 +14,7 @@ ContactForce evaluateContact(const ContactKinematics& k, const PairParameters& p
   // c_n sqrt(6 m k_n), k_n = 2 E* a (= c_n [6 m E sqrt(R delta)/(1 - s^2)]^(1/2) for like materials).
   const double F_cn = (4.0 / 3.0) * p.E_star * a * k.overlap;
   const double v_n = k.v_rel.dot(n);  // > 0 when separating
-  const double eta_n = p.c_n * std::sqrt(12.0 * k.m_bar * p.E_star * a);
+  const double eta_n = p.c_n * std::sqrt(12.0 * k.m_bar * p.E_star * a) * k.damping;
   const double F_n = std::max(0.0, F_cn - eta_n * v_n);  // the normal force never pulls
   out.normal_elastic = F_cn;
   out.force = -F_n * n;
@@ -45,7 +45,7 @@ ContactForce evaluateContact(const ContactKinematics& k, const PairParameters& p
       const double ratio = len / dt_max;
       const double one_minus = 1.0 - ratio;
       const double F_ct = p.mu_s * F_cn * (1.0 - one_minus * std::sqrt(one_minus));
-      const double eta_t = p.c_t * std::sqrt(6.0 * p.mu_s * k.m_bar * F_cn * std::sqrt(one_minus) / dt_max);
+      const double eta_t = p.c_t * std::sqrt(6.0 * p.mu_s * k.m_bar * F_cn * std::sqrt(one_minus) / dt_max) * k.damping;
       // On i the spring pulls along the displacement of j relative to i; the dashpot along v_t.
       Vec3 F_t = F_ct * (tangential / len) + eta_t * v_t;
       const double limit = p.mu_s * F_limit;

@@ -17,6 +17,7 @@ PairParameters pairParameters(const Material& first, const Material& second) {
   p.mu_r = second.rolling_friction;
   p.c_n = second.restitution ? dampingFromRestitution(*second.restitution) : second.damping_normal;
   p.c_t = second.damping_tangential;
+  p.damping_per_pair = second.damping_scope == DampingScope::Pair;
   return p;
 }
 

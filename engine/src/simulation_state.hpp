@@ -105,6 +105,7 @@ struct PairContacts {
   std::vector<Vec3> history;        ///< tangential displacement (m)
   std::vector<ContactOutput> out;   ///< valid where `touching`
   std::vector<unsigned char> touching;  ///< touching at the last force evaluation (1 after a list build: unknown)
+  std::vector<double> damping;      ///< dashpot share in its body pair (pair damping scope; pair_damping.cpp)
 
   std::size_t size() const { return list.size(); }
 };
@@ -115,6 +116,7 @@ struct WallContacts {
   std::vector<Vec3> history;        ///< tangential displacement (m)
   std::vector<ContactOutput> out;   ///< valid where `touching`
   std::vector<unsigned char> touching;  ///< touching at the last force evaluation (1 after a list build: unknown)
+  std::vector<double> damping;      ///< dashpot share in its body-wall pair (pair damping scope)
 
   std::size_t size() const { return sphere.size(); }
 };
@@ -197,6 +199,9 @@ void rebuildContactLists(const Model& model, ListSkin& skin, Bodies& bodies, Sph
                                                                 // new candidate lists, history carried over
 void buildIncidence(Bodies& bodies, const Spheres& spheres, const PairContacts& pairs,
                     const WallContacts& wall_contacts);  // each body's contacts in a fixed order
+// With the pair damping scope: each contact's share of its body pair's dashpot, from the current overlaps.
+void pairDampingShares(const Model& model, const Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
+                       WallContacts& wall_contacts, const Walls& walls, ThreadTeam* team);
 // Contact laws, then per-body sums; with kick_dt > 0 each body is then kicked by kick_dt/2 and checked in the
 // same pass (the step's kickAndCheck). Returns the first body whose state is not finite, or -1.
 int computeForces(const Model& model, Bodies& bodies, const Spheres& spheres, PairContacts& pairs,

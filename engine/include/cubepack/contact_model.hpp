@@ -15,6 +15,7 @@ struct ContactKinematics {
   double m_bar = 0;      ///< effective mass from the body masses (kg)
   Vec3 v_rel;            ///< velocity of j relative to i at the contact point (m/s)
   Vec3 w_rel;            ///< angular velocity of i minus that of j (rad/s)
+  double damping = 1;    ///< factor on both dashpots: 1, or the contact's share of its body pair (-)
 };
 
 /// Forces on sphere i (those on j are equal and opposite) and the rolling torque on body i.

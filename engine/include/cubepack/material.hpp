@@ -4,6 +4,12 @@
 
 namespace cubepack {
 
+/// Over what the dashpots of a contact are sized (docs/physics.md §2).
+enum class DampingScope {
+  Element,  ///< each element contact has the dashpot of c_n alone: k simultaneous ones damp like c_n sqrt(k)
+  Pair,     ///< the element contacts between two bodies share one pair's dashpot, by their stiffness
+};
+
 /// A material as a job names it. Damping is given either as c_n/c_t (the paper's form, docs/physics.md §2)
 /// or as a coefficient of restitution, which is mapped to c_n (see damping_from_restitution.hpp).
 struct Material {
@@ -15,6 +21,7 @@ struct Material {
   double damping_normal = 0.3;        ///< normal damping coefficient c_n (-)
   double damping_tangential = 0.3;    ///< tangential damping coefficient c_t (-)
   std::optional<double> restitution;  ///< if set, c_n follows from it (c_t stays damping_tangential) (-)
+  DampingScope damping_scope = DampingScope::Element;
 };
 
 /// Parameters of one kind of contact (particle-particle or particle-wall), fixed before step 1.
@@ -25,6 +32,7 @@ struct PairParameters {
   double mu_r = 0;     ///< rolling friction (-)
   double c_n = 0;      ///< normal damping coefficient (-)
   double c_t = 0;      ///< tangential damping coefficient (-)
+  bool damping_per_pair = false;  ///< dashpots scaled by the contact's share of its body pair (DampingScope::Pair)
   bool coulomb_on_total_normal = false;  ///< Coulomb limit mu_s times the total normal force instead of |F_cn|
 };
 
