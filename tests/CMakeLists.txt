@@ -16,7 +16,7 @@ set(CUBEPACK_TEST_LINK_all cubepack_cli PkgConfig::HTTPLIB)
 set(CUBEPACK_TESTS_engine
   test_analysis_contact_types test_analysis_crystal test_analysis_random test_energy_balance test_free_rotation
   test_hertz_impact test_mass_properties test_neighbor_grid test_oblique_impact test_resting test_restitution
-  test_rolling_friction test_determinism test_contact_lanes test_analysis_wall_order)
+  test_rolling_friction test_determinism test_contact_lanes test_contact_lists test_analysis_wall_order)
 set(CUBEPACK_TESTS_io)  # none of its own: test_result_files checks summary.json too, the job layer's
 set(CUBEPACK_TESTS_render test_render_image test_render_vtu)
 set(CUBEPACK_TESTS_jobs test_job_config test_job_limits test_result_files)

@@ -102,13 +102,23 @@ void buildIncidence(Bodies& bodies, const Spheres& spheres, const PairContacts& 
 
 
 bool listsNeedRebuild(const Spheres& spheres, const Walls& walls, double skin) {
-  const double moved = spheres.max_moved;
-  double wall_moved = 0;
-  for (int k = 0; k < walls.count(); ++k)
-    wall_moved = std::max(wall_moved, walls.geometry[k].approach(walls.shift[k] - walls.shift_at_build[k]));
-  // A sphere-sphere gap shrinks by at most twice the largest sphere displacement, a sphere-wall gap by the
-  // displacement plus the wall's.
-  return 2 * moved >= skin || moved + wall_moved >= skin;
+  const SphereMotion& m = spheres.moved;
+  // A sphere-sphere gap shrinks by at most |d_i - d_j|: by twice the largest sphere displacement, and by the
+  // spread of the displacements. A sphere-wall gap shrinks by at most how far the sphere approaches the wall,
+  // approach(d_i - d_wall): at most the sphere's displacement plus the wall's, and at most the largest
+  // approach(d - d_wall) over the box that holds every d_i (a seminorm, so largest at a corner). Both bounds
+  // grow with the box, so the bounds of the active-sphere step never allow less than the exact ones.
+  double wall_moved = 0, wall_from_box = 0;
+  for (int k = 0; k < walls.count(); ++k) {
+    const WallGeometry& wall = walls.geometry[k];
+    const Vec3 wall_shift = walls.shift[k] - walls.shift_at_build[k];
+    wall_moved = std::max(wall_moved, wall.approach(wall_shift));
+    if (!m.empty())
+      for (int c = 0; c < 8; ++c) wall_from_box = std::max(wall_from_box, wall.approach(m.corner(c) - wall_shift));
+  }
+  const bool pairs_may_close = std::min(2 * m.largest, m.spread()) >= skin;
+  const bool walls_may_close = walls.count() > 0 && std::min(m.largest + wall_moved, wall_from_box) >= skin;
+  return pairs_may_close || walls_may_close;
 }
 
 namespace {
@@ -163,7 +173,7 @@ void rebuildContactLists(const Model& m, ListSkin& skin, Bodies& bodies, Spheres
   buildIncidence(bodies, spheres, pairs, wall_contacts);
 
   spheres.pos_at_build = spheres.pos;
-  spheres.max_moved = 0;
+  spheres.moved = SphereMotion{};
   spheres.moved_exact = true;
   bodies.x_at_build = bodies.x;
   bodies.q_at_build = bodies.q;

@@ -68,23 +68,27 @@ bool finiteBody(const Bodies& bodies, int b) {
 
 void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, ThreadTeam* team) {
   const int n = bodies.count();
-  struct alignas(64) Slot { double moved2 = 0; };
+  struct alignas(64) Slot { SphereMotion moved; };
   Slot slots[ThreadTeam::kMaxSize];
   const int members = membersFor(team, n >= kParallelBodies);
-  // With the active lists known only their spheres are placed, and max_moved is a bound; otherwise all, exactly.
+  // With the active lists known only their spheres are placed, and `moved` holds bounds; otherwise all, exactly.
   const bool bounds = spheres.bounds_known;
   forEachMember(team, members, [&](int t, int members) {
-    double moved = 0;
+    SphereMotion moved;
     for (int b = shareBegin(n, t, members), end = shareBegin(n, t + 1, members); b < end; ++b) {
       kickBody(bodies, b, 0.5 * dt);
       driftBody(bodies, b, dt);
-      moved = std::max(moved, bounds ? placeActiveSpheres(bodies, spheres, b) : placeSpheres(bodies, spheres, b));
+      if (bounds)
+        placeActiveSpheres(bodies, spheres, b, moved);
+      else
+        placeSpheres(bodies, spheres, b, moved);
     }
-    slots[t].moved2 = moved;
+    slots[t].moved = moved;
   });
-  double moved = 0;
-  for (int t = 0; t < members; ++t) moved = std::max(moved, slots[t].moved2);
-  spheres.max_moved = bounds ? moved : std::sqrt(moved);
+  SphereMotion moved;  // min, max: the same for any split among threads
+  for (int t = 0; t < members; ++t) moved.merge(slots[t].moved);
+  if (!bounds) moved.largest = std::sqrt(moved.largest);
+  spheres.moved = moved;
   spheres.moved_exact = !bounds;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 // The hot state of a Simulation in flat arrays, one per field, addressed by index (private to the engine).
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -77,6 +78,38 @@ struct Bodies {
   int count() const { return static_cast<int>(x.size()); }
 };
 
+/// How far the spheres moved since the lists were built, exactly or as a bound: the largest displacement, and
+/// a box that holds every displacement: [lo, hi] itself (exact), or [lo, hi] holding every body's shift widened
+/// by `turn` on each side for the spheres' turn about their body's centre (bound). The bound's box always holds
+/// the exact one. Two spheres' gap shrinks by at most |d_i - d_j|: by twice the largest displacement and by the
+/// box's diagonal, so a bed that moves as a whole with a vibrated floor or a shaken container uses up the skin
+/// only by how it deforms.
+struct SphereMotion {
+  double largest = 0;   ///< (m)
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);  ///< (m); lo > hi: nothing added
+  double turn = 0;      ///< (m)
+
+  void add(const Vec3& shift) {
+    lo = lo.cwiseMin(shift);
+    hi = hi.cwiseMax(shift);
+  }
+  void merge(const SphereMotion& o) {
+    largest = std::max(largest, o.largest);
+    lo = lo.cwiseMin(o.lo);
+    hi = hi.cwiseMax(o.hi);
+    turn = std::max(turn, o.turn);
+  }
+  bool empty() const { return lo.x() > hi.x(); }
+  /// Corner c (bit k: the high side along axis k) of the box holding every displacement (m).
+  Vec3 corner(int c) const {
+    Vec3 p;
+    for (int k = 0; k < 3; ++k) p[k] = (c >> k) & 1 ? hi[k] + turn : lo[k] - turn;
+    return p;
+  }
+  /// The box's diagonal: a bound of |d_i - d_j| for any two spheres (m).
+  double spread() const { return empty() ? 0 : (corner(7) - corner(0)).norm(); }
+};
+
 /// The surface element spheres, index i (interior ones never touch anything and are not kept).
 struct Spheres {
   std::vector<int> body, element;   ///< owning body; element index in its template
@@ -84,8 +117,8 @@ struct Spheres {
   std::vector<double> radius;
   std::vector<Vec3> pos;            ///< centre, world frame (m)
   std::vector<Vec3> pos_at_build;   ///< centre when the lists were built
-  double max_moved = 0;             ///< largest displacement since the lists were built (m), or a bound of it
-  bool moved_exact = true;          ///< max_moved is the exact largest displacement, not a bound
+  SphereMotion moved;               ///< displacements since the lists were built, or bounds of them
+  bool moved_exact = true;          ///< `moved` is exact, not a bound
   // The spheres in some candidate pair or wall candidate, by body: active[active_begin[b]] ..
   // active[active_begin[b+1]-1]. Between list builds only these are placed each step (the others cannot touch
   // anything before the lists are rebuilt), and a bound of every sphere's displacement from the bodies' motion
@@ -185,10 +218,11 @@ inline long shareBegin(long n, int t, int members) { return n * t / members; }
 // writes.
 void moveWalls(Walls& walls, double t);  // each wall's displacement and velocity at t
 void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, ThreadTeam* team);  // v, L kick; x, q drift; spheres
-void updateSpheres(Bodies& bodies, Spheres& spheres, ThreadTeam* team);  // every sphere placed, body ω, exact max_moved
-double placeSpheres(Bodies& bodies, Spheres& spheres, int b);  // the same for body b; its largest squared displacement
-double placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b);  // body ω, active spheres placed; a bound of
-                                                                      // its spheres' displacement
+void updateSpheres(Bodies& bodies, Spheres& spheres, ThreadTeam* team);  // every sphere placed, body ω, exact `moved`
+void placeSpheres(Bodies& bodies, Spheres& spheres, int b, SphereMotion& moved);  // the same for body b; its
+                                                    // spheres' displacements added (largest: squared)
+void placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b, SphereMotion& moved);  // body ω, active spheres
+                                                    // placed; bounds of its spheres' displacements added
 void findActiveSpheres(const Bodies& bodies, Spheres& spheres, const PairContacts& pairs,
                        const WallContacts& wall_contacts);  // the active lists, after a list build
 bool listsNeedRebuild(const Spheres& spheres, const Walls& walls, double skin);  // may a gap have closed by the skin?

@@ -18,7 +18,7 @@ void moveWalls(Walls& walls, double t) {
 namespace {
 
 void rebuildIfNeeded(Simulation::State& s) {
-  // Where max_moved is only a bound that allows a rebuild, every sphere is placed and the exact displacement
+  // Where `moved` holds only bounds that allow a rebuild, every sphere is placed and the exact displacement
   // decides, so the lists are rebuilt at exactly the steps they would be with every sphere placed each step.
   if (!s.spheres.moved_exact && (!s.list_current || listsNeedRebuild(s.spheres, s.walls, s.skin.length)))
     updateSpheres(s.bodies, s.spheres, s.team.get());

@@ -7,18 +7,18 @@
 
 namespace cubepack {
 
-double placeSpheres(Bodies& bodies, Spheres& spheres, int b) {
+void placeSpheres(Bodies& bodies, Spheres& spheres, int b, SphereMotion& moved) {
   const Mat3 R = bodies.q[b].toRotationMatrix();
   bodies.w[b] = R * bodies.L_body[b].cwiseProduct(bodies.inv_inertia[b]);
-  double moved2 = 0;
   for (int k = bodies.sphere_begin[b]; k < bodies.sphere_begin[b + 1]; ++k) {
     spheres.pos[k] = bodies.x[b] + R * spheres.local[k];
-    moved2 = std::max(moved2, (spheres.pos[k] - spheres.pos_at_build[k]).squaredNorm());
+    const Vec3 d = spheres.pos[k] - spheres.pos_at_build[k];
+    moved.largest = std::max(moved.largest, d.squaredNorm());
+    moved.add(d);
   }
-  return moved2;
 }
 
-double placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b) {
+void placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b, SphereMotion& moved) {
   const Mat3 R = bodies.q[b].toRotationMatrix();
   bodies.w[b] = R * bodies.L_body[b].cwiseProduct(bodies.inv_inertia[b]);
   for (int a = spheres.active_begin[b]; a < spheres.active_begin[b + 1]; ++a) {
@@ -29,24 +29,27 @@ double placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b) {
   // and turns by theta; sin(theta/2) is the length of the vector part of the turn's quaternion. The margin
   // covers rounding.
   const Quat turn = bodies.q_at_build[b].conjugate() * bodies.q[b];
-  const double bound = (bodies.x[b] - bodies.x_at_build[b]).norm() + 2 * turn.vec().norm() * bodies.reach[b];
-  return bound * (1 + 1e-9) + 1e-12;
+  const Vec3 shift = bodies.x[b] - bodies.x_at_build[b];
+  const double turned = 2 * turn.vec().norm() * bodies.reach[b];
+  moved.largest = std::max(moved.largest, (shift.norm() + turned) * (1 + 1e-9) + 1e-12);
+  moved.add(shift);
+  moved.turn = std::max(moved.turn, turned * (1 + 1e-9) + 1e-12);
 }
 
 void updateSpheres(Bodies& bodies, Spheres& spheres, ThreadTeam* team) {
   const int n = bodies.count();
-  struct alignas(64) Slot { double moved2 = 0; };
+  struct alignas(64) Slot { SphereMotion moved; };
   Slot slots[ThreadTeam::kMaxSize];
   const int members = membersFor(team, n >= kParallelBodies);
   forEachMember(team, members, [&](int t, int nt) {
-    double moved2 = 0;
-    for (int b = shareBegin(n, t, nt), end = shareBegin(n, t + 1, nt); b < end; ++b)
-      moved2 = std::max(moved2, placeSpheres(bodies, spheres, b));
-    slots[t].moved2 = moved2;
+    SphereMotion moved;
+    for (int b = shareBegin(n, t, nt), end = shareBegin(n, t + 1, nt); b < end; ++b) placeSpheres(bodies, spheres, b, moved);
+    slots[t].moved = moved;
   });
-  double moved2 = 0;
-  for (int t = 0; t < members; ++t) moved2 = std::max(moved2, slots[t].moved2);
-  spheres.max_moved = std::sqrt(moved2);
+  SphereMotion moved;
+  for (int t = 0; t < members; ++t) moved.merge(slots[t].moved);
+  moved.largest = std::sqrt(moved.largest);
+  spheres.moved = moved;
   spheres.moved_exact = true;
 }
 
