@@ -49,42 +49,75 @@ struct LaneBatch {
   }
 };
 
+// The pairs of [begin, end) that need the contact law or just separated: those whose spheres may overlap
+// (the test of sphereSphereForces with a relative margin of 1e-12, so it never drops a pair that test keeps)
+// and those touching at the last step. Written to `out` in order, without a branch per pair: most candidates
+// are apart, and which ones is no pattern a branch predictor can learn. Returns their number.
+template <bool kPeriodic>
+int pairsToEvaluate(const Periodicity& periodicity, const Spheres& spheres, const PairContacts& pairs, long begin,
+                    long end, long* out) {
+  const int* first = pairs.first.data();
+  const int* partner = pairs.list.partner.data();
+  const unsigned char* touching = pairs.touching.data();
+  const double* radius = spheres.radius.data();
+  const Vec3* pos = spheres.pos.data();
+  int n = 0;
+  for (long p = begin; p < end; ++p) {
+    const int i = first[p], j = partner[p];
+    Vec3 d = pos[j] - pos[i];
+    if constexpr (kPeriodic) d = periodicity.minimumImage(d);
+    const double reach = radius[i] + radius[j];
+    const bool near = d.x() * d.x() + d.y() * d.y() + d.z() * d.z() < reach * reach * (1 + 1e-12);
+    out[n] = p;
+    n += near | (touching[p] != 0);
+  }
+  return n;
+}
+
 // Called by every member of the team with its share of the pairs; `largest` is the member's own.
 void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
                         long begin, long end, double& largest) {
   const double dt = m.settings.time_step;
   LaneBatch batch;
-  for (long p = begin; p < end; ++p) {
-    const int i = pairs.first[p], j = pairs.list.partner[p];
-    const double ri = spheres.radius[i], rj = spheres.radius[j];
-    const Vec3 d = m.periodicity.minimumImage(spheres.pos[j] - spheres.pos[i]);
-    const double dist2 = d.squaredNorm();
-    if (dist2 >= (ri + rj) * (ri + rj)) {
-      // Apart: nothing is written, unless the pair just separated, whose history ends.
-      if (pairs.touching[p]) {
-        pairs.history[p].setZero();
-        pairs.touching[p] = 0;
+  constexpr long kChunk = 512;
+  long selected[kChunk];
+  for (long chunk = begin; chunk < end; chunk += kChunk) {
+    const long chunk_end = std::min(end, chunk + kChunk);
+    const int count = m.periodicity.any() ? pairsToEvaluate<true>(m.periodicity, spheres, pairs, chunk, chunk_end, selected)
+                                          : pairsToEvaluate<false>(m.periodicity, spheres, pairs, chunk, chunk_end, selected);
+    for (int s = 0; s < count; ++s) {
+      const long p = selected[s];
+      const int i = pairs.first[p], j = pairs.list.partner[p];
+      const double ri = spheres.radius[i], rj = spheres.radius[j];
+      const Vec3 d = m.periodicity.minimumImage(spheres.pos[j] - spheres.pos[i]);
+      const double dist2 = d.squaredNorm();
+      if (dist2 >= (ri + rj) * (ri + rj)) {
+        // Apart: nothing is written, unless the pair just separated, whose history ends.
+        if (pairs.touching[p]) {
+          pairs.history[p].setZero();
+          pairs.touching[p] = 0;
+        }
+        continue;
       }
-      continue;
+      pairs.touching[p] = 1;
+      const int bi = spheres.body[i], bj = spheres.body[j];
+      const double dist = std::sqrt(dist2);
+      const Vec3 normal = d / dist;
+      const double overlap = ri + rj - dist;
+      const Vec3 point = spheres.pos[i] + (ri - 0.5 * overlap) * normal;
+      // Across a periodic boundary sphere j's image sits at pos[i] + d: its arm is taken from there.
+      const int l = batch.count++;
+      const Vec3 arm_i = point - bodies.x[bi], arm_j = (spheres.pos[j] - bodies.x[bj]) + (point - spheres.pos[i] - d);
+      batch.lanes(l).set(l & 3, normal, overlap, ri * rj / (ri + rj), 1.0 / (bodies.inv_mass[bi] + bodies.inv_mass[bj]),
+                  bodies.v[bj] + bodies.w[bj].cross(arm_j) - bodies.v[bi] - bodies.w[bi].cross(arm_i),
+                  bodies.w[bi] - bodies.w[bj], pairs.history[p]);
+      batch.index[l] = p;
+      batch.arm_i[l] = arm_i;
+      batch.arm_j[l] = arm_j;
+      batch.overlap[l] = overlap;
+      if (batch.count == LaneBatch::kSize) batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
+      largest = std::max(largest, overlap);
     }
-    pairs.touching[p] = 1;
-    const int bi = spheres.body[i], bj = spheres.body[j];
-    const double dist = std::sqrt(dist2);
-    const Vec3 normal = d / dist;
-    const double overlap = ri + rj - dist;
-    const Vec3 point = spheres.pos[i] + (ri - 0.5 * overlap) * normal;
-    // Across a periodic boundary sphere j's image sits at pos[i] + d: its arm is taken from there.
-    const int l = batch.count++;
-    const Vec3 arm_i = point - bodies.x[bi], arm_j = (spheres.pos[j] - bodies.x[bj]) + (point - spheres.pos[i] - d);
-    batch.lanes(l).set(l & 3, normal, overlap, ri * rj / (ri + rj), 1.0 / (bodies.inv_mass[bi] + bodies.inv_mass[bj]),
-                bodies.v[bj] + bodies.w[bj].cross(arm_j) - bodies.v[bi] - bodies.w[bi].cross(arm_i),
-                bodies.w[bi] - bodies.w[bj], pairs.history[p]);
-    batch.index[l] = p;
-    batch.arm_i[l] = arm_i;
-    batch.arm_j[l] = arm_j;
-    batch.overlap[l] = overlap;
-    if (batch.count == LaneBatch::kSize) batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
-    largest = std::max(largest, overlap);
   }
   batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
 }
@@ -122,27 +155,26 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
 }
 
 // Body b's force and torque: its touching contacts summed in incidence order (pairs by index, then walls).
-// Contacts not touching contribute nothing and are skipped, which leaves the sums bitwise as they were.
+// A contact not touching adds a signed zero (its output, possibly stale, times 0), which leaves the sums
+// bitwise as they were: they start at +0, and no sum of finite terms started at +0 is ever -0. Adding it
+// instead of branching on `touching` and on the side spares a branch the predictor cannot learn.
 inline void sumBody(const Model& m, Bodies& bodies, const PairContacts& pairs, const WallContacts& wall_contacts,
                     int b) {
   Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
   for (int e = bodies.incident_start[b]; e < bodies.incident_start[b + 1]; ++e) {
     const int entry = bodies.incident[e];
-    if (entry < 0) {
+    if (entry < 0) {  // the walls come after the pairs: one change of this branch per body
       if (!wall_contacts.touching[-1 - entry]) continue;
       const ContactOutput& out = wall_contacts.out[-1 - entry];
       force += out.force_i;
       torque += out.torque_i;
     } else {
-      if (!pairs.touching[entry >> 1]) continue;
-      const ContactOutput& out = pairs.out[entry >> 1];
-      if (entry & 1) {
-        force -= out.force_i;
-        torque += out.torque_j;
-      } else {
-        force += out.force_i;
-        torque += out.torque_i;
-      }
+      const int p = entry >> 1;
+      const ContactOutput& out = pairs.out[p];
+      const double on = pairs.touching[p];  // 1 or 0
+      const double sign = entry & 1 ? -on : on;
+      force += sign * out.force_i;  // -x added is bitwise x subtracted
+      torque += on * (entry & 1 ? out.torque_j : out.torque_i);
     }
   }
   bodies.F_contact[b] = force;
