@@ -19,7 +19,7 @@ struct Cloud {
   double skin = 0;
 };
 
-PairList bruteForce(const Cloud& c) {
+PairList bruteForce(const Cloud& c, const Periodicity& periodicity = {}) {
   const int n = static_cast<int>(c.position.size());
   PairList out;
   out.row_start.assign(n + 1, 0);
@@ -27,7 +27,8 @@ PairList bruteForce(const Cloud& c) {
     out.row_start[i] = static_cast<int>(out.partner.size());
     for (int j = i + 1; j < n; ++j) {
       if (c.owner[i] == c.owner[j]) continue;
-      if ((c.position[i] - c.position[j]).norm() < c.radius[i] + c.radius[j] + c.skin) out.partner.push_back(j);
+      if (periodicity.minimumImage(c.position[j] - c.position[i]).norm() < c.radius[i] + c.radius[j] + c.skin)
+        out.partner.push_back(j);
     }
   }
   out.row_start[n] = static_cast<int>(out.partner.size());
@@ -115,6 +116,34 @@ TEST(NeighborGrid, RadiiSpanningManyCells) {
   PairList list;
   buildPairList(c.position, c.radius, c.owner, c.skin, 2, list);
   expectSameList(list, bruteForce(c), "big sphere");
+}
+
+TEST(NeighborGrid, MatchesBruteForceAcrossPeriodicBoundaries) {
+  // Periodic along x and y over the cloud's box, with positions on both sides of the period: pairs across the
+  // boundary are found by their shortest image, the cells wrap (the x neighbours of an edge cell are not one
+  // stretch of the cell order), and some axes are only three or four cells long.
+  for (unsigned seed : {1u, 2u})
+    for (int n : {50, 800}) {
+      SCOPED_TRACE(testing::Message() << "seed " << seed << ", n " << n);
+      Cloud c = makeCloud(Layout::Uniform, n, seed);
+      Vec3 lo = c.position[0], hi = c.position[0];
+      for (const Vec3& x : c.position) {
+        lo = lo.cwiseMin(x);
+        hi = hi.cwiseMax(x);
+      }
+      Periodicity periodicity;
+      periodicity.periodic[0] = periodicity.periodic[1] = true;
+      periodicity.lo = lo;
+      periodicity.length = (hi - lo) + Vec3::Constant(1e-9);
+      for (std::size_t i = 0; i < c.position.size(); i += 3) c.position[i].x() += periodicity.length.x();  // an image
+      PairList one, two;
+      buildPairList(c.position, c.radius, c.owner, c.skin, 1, one, periodicity);
+      buildPairList(c.position, c.radius, c.owner, c.skin, 2, two, periodicity);
+      const PairList want = bruteForce(c, periodicity);
+      expectSameList(one, want, "1 thread vs brute force");
+      expectSameList(two, one, "2 threads vs 1 thread");
+      EXPECT_GT(want.size(), std::size_t(n));
+    }
 }
 
 }  // namespace

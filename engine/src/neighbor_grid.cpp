@@ -104,6 +104,18 @@ void buildPairList(const std::vector<Vec3>& position, const std::vector<double>&
     return {cell_start[c], cell_start[c + 1]};
   };
 
+  // The spheres' positions, radii and owners in cell order, so that the search reads each cell's spheres from
+  // one contiguous stretch; and along x the (up to) three neighbouring cells of a row of the dense array are
+  // one stretch too.
+  std::vector<Vec3> cell_pos(n);
+  std::vector<double> cell_radius(n);
+  std::vector<int> cell_owner(n);
+  for (int s = 0; s < n; ++s) {
+    cell_pos[s] = position[sorted[s]];
+    cell_radius[s] = radius[sorted[s]];
+    cell_owner[s] = owner[sorted[s]];
+  }
+
   // Each thread takes a contiguous block of rows; the blocks are joined in row order, so the list is the
   // same for any thread count.
   // Small lists are built on one thread: starting threads would cost more than the work.
@@ -115,6 +127,7 @@ void buildPairList(const std::vector<Vec3>& position, const std::vector<double>&
     const int begin = static_cast<int>(std::int64_t(n) * t / nt), end = static_cast<int>(std::int64_t(n) * (t + 1) / nt);
     std::vector<int>& mine = block_partners[t];
     std::vector<std::int64_t> range[3];
+    std::vector<std::pair<int, int>> spans;
     for (int i = begin; i < end; ++i) {
       const std::size_t row_begin = mine.size();
       const Vec3& p = binned[i];
@@ -131,17 +144,27 @@ void buildPairList(const std::vector<Vec3>& position, const std::vector<double>&
           if (std::find(range[k].begin(), range[k].end(), m) == range[k].end()) range[k].push_back(m);
         }
       }
+      // Consecutive x cells of a dense row are one span of the cell order.
+      const bool x_consecutive = dense && range[0].back() - range[0].front() == std::int64_t(range[0].size()) - 1;
+      spans.clear();
       for (std::int64_t z : range[2])
-        for (std::int64_t y : range[1])
-          for (std::int64_t x : range[0]) {
-            const auto [first, last] = cellSpan(CellKey{z, y, x});
-            for (int s = first; s < last; ++s) {
-              const int j = sorted[s];
-              if (j <= i || owner[j] == owner[i]) continue;
-              const double reach = radius[i] + radius[j] + skin;
-              if (periodicity.minimumImage(position[j] - position[i]).squaredNorm() < reach * reach) mine.push_back(j);
-            }
+        for (std::int64_t y : range[1]) {
+          if (x_consecutive) {
+            spans.push_back({cellSpan(CellKey{z, y, range[0].front()}).first, cellSpan(CellKey{z, y, range[0].back()}).second});
+            continue;
           }
+          for (std::int64_t x : range[0]) spans.push_back(cellSpan(CellKey{z, y, x}));
+        }
+      const Vec3 pos_i = position[i];
+      const double radius_i = radius[i];
+      const int owner_i = owner[i];
+      for (const auto& [first, last] : spans)
+        for (int s = first; s < last; ++s) {
+          const int j = sorted[s];
+          if (j <= i || cell_owner[s] == owner_i) continue;
+          const double reach = radius_i + cell_radius[s] + skin;
+          if (periodicity.minimumImage(cell_pos[s] - pos_i).squaredNorm() < reach * reach) mine.push_back(j);
+        }
       std::sort(mine.begin() + row_begin, mine.end());
       out.row_start[i + 1] = static_cast<int>(mine.size() - row_begin);
     }
