@@ -138,7 +138,7 @@ TEST(JobConfig, GivenValuesAreKept) {
 TEST(JobConfig, WrittenJobReadsBackTheSame) {
   json j = baseJob();
   j["name"] = "round trip";
-  j["material"] = {{"restitution", 0.7}, {"damping_tangential", 0.1}};
+  j["material"] = {{"restitution", 0.7}, {"damping_tangential", 0.1}, {"damping_scope", "pair"}};
   j["wall_material"] = {{"youngs_modulus", 5e8}, {"damping_normal", 0.2}};
   j["bodies"][1]["orientation"] = {0.3, 0.1, -0.7, 0.2};  // not unit: normalised on input
   j["bodies"][2]["angular_velocity"] = {1.0 / 3, 0, 1e-300};
@@ -233,6 +233,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"RestitutionAndDamping",
                  [](json& j) { j["material"] = {{"restitution", 0.5}, {"damping_normal", 0.2}}; },
                  {"material.restitution", "cannot be given together with damping_normal"}},
+        BadInput{"UnknownDampingScope", [](json& j) { j["wall_material"]["damping_scope"] = "body"; },
+                 {"wall_material.damping_scope", R"(expected "element" or "pair")"}},
         BadInput{"NegativeDamping", [](json& j) { j["wall_material"]["damping_tangential"] = -0.1; },
                  {"wall_material.damping_tangential", "must be >= 0"}},
         BadInput{"ZeroDuration", [](json& j) { j["duration"] = 0; }, {"duration", "must be > 0"}},

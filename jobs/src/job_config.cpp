@@ -159,7 +159,7 @@ class Reader {
 void readMaterial(Reader& r, const json& j, const std::string& path, Material& m) {
   if (!r.object(j, path,
                 {"density", "youngs_modulus", "poisson_ratio", "sliding_friction", "rolling_friction", "restitution",
-                 "damping_normal", "damping_tangential"})) {
+                 "damping_normal", "damping_tangential", "damping_scope"})) {
     return;
   }
   if (auto v = r.member(j, "density", path, &Reader::number)) m.density = *v;
@@ -169,6 +169,11 @@ void readMaterial(Reader& r, const json& j, const std::string& path, Material& m
   if (auto v = r.member(j, "rolling_friction", path, &Reader::number)) m.rolling_friction = *v;
   if (auto v = r.member(j, "damping_normal", path, &Reader::number)) m.damping_normal = *v;
   if (auto v = r.member(j, "damping_tangential", path, &Reader::number)) m.damping_tangential = *v;
+  if (auto name = r.member(j, "damping_scope", path, &Reader::string)) {
+    if (*name == "element") m.damping_scope = DampingScope::Element;
+    else if (*name == "pair") m.damping_scope = DampingScope::Pair;
+    else r.fail(at(path, "damping_scope"), R"(expected "element" or "pair")");
+  }
   if (j.contains("restitution") && j.contains("damping_normal")) {
     r.fail(at(path, "restitution"), "cannot be given together with damping_normal");
   } else if (auto v = r.member(j, "restitution", path, &Reader::number)) {
@@ -817,7 +822,8 @@ json toJson(const Material& m) {
             {"poisson_ratio", m.poisson_ratio},
             {"sliding_friction", m.sliding_friction},
             {"rolling_friction", m.rolling_friction},
-            {"damping_tangential", m.damping_tangential}};
+            {"damping_tangential", m.damping_tangential},
+            {"damping_scope", m.damping_scope == DampingScope::Pair ? "pair" : "element"}};
   // Restitution and damping_normal are two ways of giving one thing: write the one in use.
   if (m.restitution) j["restitution"] = *m.restitution;
   else j["damping_normal"] = m.damping_normal;
