@@ -79,35 +79,34 @@ struct Bodies {
 };
 
 /// How far the spheres moved since the lists were built, exactly or as a bound: the largest displacement, and
-/// a box that holds every displacement: [lo, hi] itself (exact), or [lo, hi] holding every body's shift widened
-/// by `turn` on each side for the spheres' turn about their body's centre (bound). The bound's box always holds
-/// the exact one. Two spheres' gap shrinks by at most |d_i - d_j|: by twice the largest displacement and by the
-/// box's diagonal, so a bed that moves as a whole with a vibrated floor or a shaken container uses up the skin
-/// only by how it deforms.
+/// a box [lo, hi] that holds every displacement: the displacements' own (exact), or that of each body's shift
+/// widened by the bound of its spheres' turn about its centre (bound). The bound's box always holds the exact
+/// one. Two spheres' gap shrinks by at most |d_i - d_j|: by twice the largest displacement and by the box's
+/// diagonal, so a bed that moves as a whole with a vibrated floor or a shaken container uses up the skin only
+/// by how it deforms.
 struct SphereMotion {
   double largest = 0;   ///< (m)
   Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);  ///< (m); lo > hi: nothing added
-  double turn = 0;      ///< (m)
 
-  void add(const Vec3& shift) {
-    lo = lo.cwiseMin(shift);
-    hi = hi.cwiseMax(shift);
+  /// A displacement, or every displacement within `radius` of `shift`.
+  void add(const Vec3& shift, double radius = 0) {
+    lo = lo.cwiseMin(shift - Vec3::Constant(radius));
+    hi = hi.cwiseMax(shift + Vec3::Constant(radius));
   }
   void merge(const SphereMotion& o) {
     largest = std::max(largest, o.largest);
     lo = lo.cwiseMin(o.lo);
     hi = hi.cwiseMax(o.hi);
-    turn = std::max(turn, o.turn);
   }
   bool empty() const { return lo.x() > hi.x(); }
-  /// Corner c (bit k: the high side along axis k) of the box holding every displacement (m).
+  /// Corner c (bit k: the high side along axis k) of the box (m).
   Vec3 corner(int c) const {
     Vec3 p;
-    for (int k = 0; k < 3; ++k) p[k] = (c >> k) & 1 ? hi[k] + turn : lo[k] - turn;
+    for (int k = 0; k < 3; ++k) p[k] = (c >> k) & 1 ? hi[k] : lo[k];
     return p;
   }
   /// The box's diagonal: a bound of |d_i - d_j| for any two spheres (m).
-  double spread() const { return empty() ? 0 : (corner(7) - corner(0)).norm(); }
+  double spread() const { return empty() ? 0 : (hi - lo).norm(); }
 };
 
 /// The surface element spheres, index i (interior ones never touch anything and are not kept).

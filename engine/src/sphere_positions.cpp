@@ -32,8 +32,7 @@ void placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b, SphereMotion& m
   const Vec3 shift = bodies.x[b] - bodies.x_at_build[b];
   const double turned = 2 * turn.vec().norm() * bodies.reach[b];
   moved.largest = std::max(moved.largest, (shift.norm() + turned) * (1 + 1e-9) + 1e-12);
-  moved.add(shift);
-  moved.turn = std::max(moved.turn, turned * (1 + 1e-9) + 1e-12);
+  moved.add(shift, turned * (1 + 1e-9) + 1e-12);
 }
 
 void updateSpheres(Bodies& bodies, Spheres& spheres, ThreadTeam* team) {
