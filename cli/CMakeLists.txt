@@ -5,6 +5,7 @@ add_library(cubepack_cli
   src/progress_meter.cpp
   src/render_command.cpp
   src/serve_subcommand.cpp
+  src/slurm_study.cpp
   src/study_command.cpp
 )
 target_include_directories(cubepack_cli PUBLIC include PRIVATE src)

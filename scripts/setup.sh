@@ -19,6 +19,8 @@ packages=(
   python3-vtk9
   chromium
   nodejs
+  slurm-wlm
+  munge
 )
 
 missing=()

@@ -23,11 +23,13 @@ add_library(cubepack_server
   src/request_guard.cpp
   src/progress_record_json.cpp
   src/run_server.cpp
+  src/series_follower.cpp
   src/server_log.cpp
+  src/slurm_executor.cpp
   src/study_handlers.cpp
   src/study_service.cpp
   src/utc_time.cpp
 )
 target_include_directories(cubepack_server PUBLIC include PRIVATE src)
-target_link_libraries(cubepack_server PUBLIC cubepack_jobs PRIVATE PkgConfig::HTTPLIB PkgConfig::SQLITE3 Threads::Threads)
+target_link_libraries(cubepack_server PUBLIC cubepack_jobs cubepack_cluster PRIVATE PkgConfig::HTTPLIB PkgConfig::SQLITE3 Threads::Threads)
 target_compile_definitions(cubepack_server PRIVATE CUBEPACK_WEB_DIR="${PROJECT_SOURCE_DIR}/web")

@@ -61,6 +61,9 @@ int runPackingCommand(const JobConfig& config, const RunOptions& options, std::o
   PackingRunOptions run;
   run.out = folder;
   run.resume = options.resume;
+  run.pour_only = options.pour_only;
+  if (!options.resume) run.pour_from = options.pour_from;
+  run.stop_requested = options.stop_requested;
   run.on_progress = [&](const ProgressRecord& r, bool) {
     if (r.phase == Phase::Vibrate && last == Phase::Pour) {
       vibration_start = r.time;
@@ -72,6 +75,14 @@ int runPackingCommand(const JobConfig& config, const RunOptions& options, std::o
   try {
     const PackingRunOutcome outcome = runPackingJob(config, run);
     progress.finish();
+    if (outcome.poured) {
+      out << "poured: the loose packing is in " << (folder / result_file::kLoose).string() << "\n";
+      return kExitOk;
+    }
+    if (!outcome.finished) {
+      out << "stopped: checkpoint written; go on with cubepack run --resume " << folder.string() << "\n";
+      return kExitStopped;
+    }
     const PackingResult& r = *outcome.result;
     const analysis::PackingAnalysis& f = r.final_packing;
     out << "loose density " << number(r.loose.density.solid) << " (after pouring), final density "
@@ -195,8 +206,9 @@ int runCommand(const RunOptions& options, std::ostream& out, std::ostream& err, 
   JobConfig config = parse.config;
   if (options.threads) config.simulation().threads = *options.threads;
   if (config.isPackingJob()) return runPackingCommand(config, options, out, err, progress_out);
-  if (options.resume) {
-    err << "--resume: only vibrated-packing jobs keep checkpoints\n";
+  if (options.resume || options.pour_only || options.pour_from) {
+    err << (options.resume ? "--resume" : options.pour_only ? "--pour-only" : "--pour-from")
+        << ": only vibrated-packing jobs keep checkpoints and pour\n";
     return kExitBadInput;
   }
   auto prepared = prepareExplicitJob(config);

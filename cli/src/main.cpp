@@ -1,5 +1,6 @@
 // The cubepack executable: subcommands like git's (docs/architecture.md, "The executable").
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <iostream>
 #include <string>
 
@@ -8,6 +9,13 @@
 #include "cubepack/jobs/job_config.hpp"
 #include "cubepack/cli/serve_subcommand.hpp"
 #include "cubepack/cli/study_command.hpp"
+
+namespace {
+
+/// Set by SIGTERM during `cubepack run`.
+volatile std::sig_atomic_t stop_signalled = 0;
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace cubepack;
@@ -29,6 +37,11 @@ int main(int argc, char** argv) {
   run->add_option("--out,-o", run_out, "Output folder (default: runs/<name>-<YYYYmmdd-HHMMSS>/)");
   run->add_option("--threads,-t", run_threads, "OpenMP threads, overriding the job's \"threads\" (0: all cores)")
       ->check(CLI::NonNegativeNumber);
+  run->add_flag("--pour-only", run_options.pour_only,
+                "Stop at the end of the pour, leaving the loose packing in loose.h5 (a study's shared pour)");
+  std::string pour_from;
+  run->add_option("--pour-from", pour_from,
+                  "Start from this loose.h5 of a pour-only run of the same pour instead of pouring (a study member)");
 
   std::string analyze_file;
   auto* analyze = app.add_subcommand("analyze", "Recompute the analysis of a result file (density, CN, RDF, order, "
@@ -54,6 +67,21 @@ int main(int argc, char** argv) {
   study->add_option("--max-study-members", study_options.max_members, "Most members (jobs) of the study")
       ->check(CLI::Range(1, 100000))
       ->capture_default_str();
+  std::string study_executor = "local";
+  study->add_option("--executor", study_executor,
+                    "local: run the members here; slurm: submit the pours and the members as job arrays, then a "
+                    "job that writes the tables (the folder must be seen by the nodes)")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
+  study->add_option("--partition", study_options.slurm_batch.partition, "slurm: the partition to submit to");
+  study->add_option("--sbatch-option", study_options.slurm_batch.sbatch_options,
+                    "slurm: an #SBATCH line for every job, e.g. --sbatch-option=--account=phys; repeatable")
+      ->take_all();
+  study->add_option("--slurm-setup", study_options.slurm_batch.setup_lines,
+                    "slurm: a shell line each job runs first, e.g. \"module load hdf5\"; repeatable")
+      ->take_all();
+  study->add_option("--cubepack-path", study_options.slurm_batch.cubepack,
+                    "slurm: the cubepack executable as the nodes see it (default: this one)");
 
   server::ServeOptions serve_options;
   auto* serve = addServeSubcommand(app, serve_options);
@@ -87,6 +115,10 @@ int main(int argc, char** argv) {
       run_options.out = resume_dir;
     }
     if (run_threads >= 0) run_options.threads = run_threads;
+    if (!pour_from.empty()) run_options.pour_from = pour_from;
+    // SIGTERM (scancel, preemption, a time limit) stops the job at its next step with a checkpoint.
+    std::signal(SIGTERM, [](int) { stop_signalled = 1; });
+    run_options.stop_requested = [] { return stop_signalled != 0; };
     run_options.progress = ProgressMeter::styleFor(stderr);
     return runCommand(run_options, std::cout, std::cerr);
   }
@@ -106,6 +138,7 @@ int main(int argc, char** argv) {
       study_options.out = study_resume;
     }
     study_options.progress = ProgressMeter::styleFor(stderr);
+    study_options.slurm = study_executor == "slurm";
     return studyCommand(study_options, std::cout, std::cerr);
   }
   return kExitBadInput;

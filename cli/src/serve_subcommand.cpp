@@ -59,6 +59,24 @@ CLI::App* addServeSubcommand(CLI::App& app, server::ServeOptions& o) {
       ->check(CLI::Range(std::size_t{1}, std::size_t{900}))
       ->capture_default_str();
   serve->add_option("--web", o.web, "Folder of the status page (default: the source tree's web/)");
+  serve->add_option("--executor", o.executor, "Where jobs run: local (this machine's workers) or slurm (sbatch)")
+      ->check(CLI::IsMember({"local", "slurm"}))
+      ->capture_default_str();
+  serve->add_option("--shared-dir", o.shared_dir,
+                    "slurm: a folder the server and the nodes both see; jobs' folders go to DIR/jobs/, batch "
+                    "scripts and Slurm's own output to DIR/slurm/");
+  serve->add_option("--partition", o.slurm.partition, "slurm: the partition to submit to");
+  serve->add_option("--sbatch-option", o.slurm.sbatch_options,
+                    "slurm: an #SBATCH line for every job, e.g. --sbatch-option=--account=phys; repeatable")
+      ->take_all();
+  serve->add_option("--slurm-setup", o.slurm.setup_lines,
+                    "slurm: a shell line each job runs first, e.g. \"module load hdf5\"; repeatable")
+      ->take_all();
+  serve->add_option("--slurm-poll", o.slurm_poll, "slurm: seconds between squeue calls (one for all jobs)")
+      ->check(CLI::Range(0.1, 3600.0))
+      ->capture_default_str();
+  serve->add_option("--cubepack-path", o.slurm.cubepack,
+                    "slurm: the cubepack executable as the nodes see it (default: this one)");
   return serve;
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <ostream>
 
+#include "cubepack/cli/slurm_study.hpp"
 #include "cubepack/jobs/exit_code.hpp"
 #include "cubepack/jobs/study_runner.hpp"
 
@@ -43,6 +44,11 @@ int studyCommand(const StudyCommandOptions& options, std::ostream& out, std::ost
     return kExitBadInput;
   }
   const auto folder = options.out ? *options.out : std::filesystem::path("runs") / study.config.name;
+  if (options.slurm) {
+    SlurmStudyOptions slurm{folder, options.parallel, options.threads, options.slurm_batch};
+    if (slurm.batch.cubepack.empty()) slurm.batch.cubepack = std::filesystem::read_symlink("/proc/self/exe");
+    return submitStudyToSlurm(study, slurm, out, err);
+  }
   StudyRunOptions run;
   run.out = folder;
   run.parallel = options.parallel;

@@ -69,8 +69,7 @@ PackingResult readFinishedJob(const std::filesystem::path& folder, const JobConf
   return r;
 }
 
-StudyRunOutcome runStudy(const StudyParse& study, const StudyRunOptions& options) {
-  const auto& out = options.out;
+void prepareStudyFolder(const StudyParse& study, const std::filesystem::path& out) {
   std::filesystem::create_directories(out / "members");
   std::filesystem::create_directories(out / "pours");
   const std::string study_json = toJson(study.config).dump(2) + "\n";
@@ -87,7 +86,11 @@ StudyRunOutcome runStudy(const StudyParse& study, const StudyRunOptions& options
   } else {
     writeTextAtomically(study_path, study_json);
   }
+}
 
+StudyRunOutcome runStudy(const StudyParse& study, const StudyRunOptions& options) {
+  const auto& out = options.out;
+  prepareStudyFolder(study, out);
   const StudyPlan plan = planStudy(study, options.threads);
   const std::vector<JobConfig>& jobs = plan.jobs;
   std::vector<Pour> pours;

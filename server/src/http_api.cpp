@@ -273,7 +273,11 @@ void HttpApi::submitJob(const Request& req, Response& res, const PathParams&) {
   job.name = submission.config.name;
   job.job_json = submission.document.dump();
   job.created_at = utcNow();
-  if (queue_.submit(job) == JobQueue::SubmitResult::QueueFull)
+  const auto submitted = queue_.submit(job);
+  if (submitted == JobQueue::SubmitResult::Unavailable)
+    return sendError(res, 503, queue_.unavailable().value_or("the executor cannot take jobs now") +
+                                   "; the job was not queued, try again later");
+  if (submitted == JobQueue::SubmitResult::QueueFull)
     return sendError(res, 503, "the queue is full (" + std::to_string(queue_.queued()) +
                                    " jobs waiting; --max-queued); try again later");
   const auto stored = store_.find(job.id);

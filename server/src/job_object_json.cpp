@@ -81,6 +81,7 @@ nlohmann::json jobObjectJson(const JobRecord& job, const std::filesystem::path& 
           {"summary", summary},
           {"files", jobFilesJson(job.id, folder)},
           {"study", studyPartJson(job.study)},
+          {"slurm_job", orNull(job.slurm_job)},
           {"links", {{"self", self}, {"progress", self + "/progress"}, {"files", self + "/files/"}}}};
 }
 

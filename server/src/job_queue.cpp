@@ -83,6 +83,21 @@ Recovery JobQueue::start() {
     pending.push_back(job);
     recovery.queued.push_back(job.id);
   }
+  if (settings_.executor) {
+    // Jobs the executor took before the server stopped run there still: take them up, never run them twice.
+    std::vector<JobRecord> waiting;
+    for (JobRecord& job : pending) {
+      if (!job.slurm_job) {
+        waiting.push_back(std::move(job));
+        continue;
+      }
+      settings_.executor->attach(job);
+      recovery.attached.push_back(job.id);
+      for (auto* list : {&recovery.queued, &recovery.resumed, &recovery.restarted})
+        list->erase(std::remove(list->begin(), list->end(), job.id), list->end());
+    }
+    pending = std::move(waiting);
+  }
   {
     std::lock_guard lock(mutex_);
     for (const JobRecord& job : pending) {
@@ -91,11 +106,24 @@ Recovery JobQueue::start() {
       if (job.study && job.study->after) after_[job.id] = *job.study->after;
     }
   }
-  for (int i = 0; i < settings_.workers; ++i) threads_.emplace_back([this] { work(); });
+  if (settings_.executor) {
+    settings_.executor->start([this](const std::string& id) {
+      changed(id);
+      wake_.notify_all();  // the end of a job may free one that waits for it
+    });
+    threads_.emplace_back([this] { dispatch(); });
+  } else {
+    for (int i = 0; i < settings_.workers; ++i) threads_.emplace_back([this] { work(); });
+  }
   return recovery;
 }
 
+std::optional<std::string> JobQueue::unavailable() {
+  return settings_.executor ? settings_.executor->unavailable() : std::nullopt;
+}
+
 JobQueue::SubmitResult JobQueue::submit(const JobRecord& job) {
+  if (unavailable()) return SubmitResult::Unavailable;
   {
     std::lock_guard lock(mutex_);
     if (stopping_ || queue_.size() >= settings_.max_queued) return SubmitResult::QueueFull;
@@ -109,6 +137,7 @@ JobQueue::SubmitResult JobQueue::submit(const JobRecord& job) {
 }
 
 JobQueue::SubmitResult JobQueue::submitAll(const std::vector<JobRecord>& jobs, const std::function<void()>& store_them) {
+  if (unavailable()) return SubmitResult::Unavailable;
   {
     std::lock_guard lock(mutex_);
     if (stopping_ || queue_.size() + jobs.size() > settings_.max_queued) return SubmitResult::QueueFull;
@@ -148,6 +177,7 @@ std::optional<std::string> JobQueue::nextReady(std::optional<std::string>& block
 }
 
 JobQueue::CancelResult JobQueue::cancel(const std::string& id) {
+  if (settings_.executor && settings_.executor->cancel(id)) return CancelResult::Stopping;
   {
     std::lock_guard lock(mutex_);
     if (const auto it = running_.find(id); it != running_.end()) {
@@ -182,6 +212,7 @@ JobQueue::ResumeResult JobQueue::resume(const std::string& id) {
     if (job->status == JobStatus::Done) return ResumeResult::Done;
     if (!isFinished(job->status)) return ResumeResult::NotStopped;
     if (stopping_ || queue_.size() >= settings_.max_queued) return ResumeResult::QueueFull;
+    if (job->slurm_job) store_.setSlurmJob(id, std::nullopt);  // handed over again when it is its turn
     store_.setStatus(id, JobStatus::Queued);
     hub_.open(id);
     queue_.push_back(id);
@@ -194,6 +225,7 @@ JobQueue::ResumeResult JobQueue::resume(const std::string& id) {
 }
 
 std::optional<JobProgress> JobQueue::liveProgress(const std::string& id) {
+  if (settings_.executor) return settings_.executor->liveProgress(id);
   std::lock_guard lock(mutex_);
   const auto it = running_.find(id);
   if (it == running_.end()) return std::nullopt;
@@ -206,6 +238,7 @@ std::size_t JobQueue::queued() {
 }
 
 std::size_t JobQueue::running() {
+  if (settings_.executor) return settings_.executor->running();
   std::lock_guard lock(mutex_);
   return running_.size();
 }
@@ -219,6 +252,7 @@ void JobQueue::shutdown() {
   for (auto& t : threads_)
     if (t.joinable()) t.join();
   threads_.clear();
+  if (settings_.executor) settings_.executor->shutdown();
 }
 
 void JobQueue::work() {
@@ -244,9 +278,7 @@ void JobQueue::work() {
       running_[id] = std::make_shared<Running>();
     }
     if (blocked_by) {
-      store_.setStatus(id, JobStatus::Failed, *blocked_by);
-      hub_.close(id, "failed");
-      log_.write("job", {{"id", id}, {"status", "failed"}, {"error", *blocked_by}});
+      failBlocked(id, *blocked_by);
     } else {
       try {
         runOne(id);
@@ -261,6 +293,86 @@ void JobQueue::work() {
     }
     changed(id);
     wake_.notify_all();
+  }
+}
+
+void JobQueue::failBlocked(const std::string& id, const std::string& why) {
+  store_.setStatus(id, JobStatus::Failed, why);
+  hub_.close(id, "failed");
+  log_.write("job", {{"id", id}, {"status", "failed"}, {"error", why}});
+}
+
+std::vector<std::string> JobQueue::nextReadyGroup(std::vector<std::pair<std::string, std::string>>& blocked) {
+  std::vector<std::string> group;
+  std::optional<std::string> blocked_by;
+  const auto first = nextReady(blocked_by);
+  if (!first) return group;
+  if (blocked_by) {
+    blocked.emplace_back(*first, *blocked_by);
+    return group;
+  }
+  group.push_back(*first);
+  const auto record = store_.find(*first);
+  if (!record || !record->study) return group;
+  const StudyPart& part = *record->study;
+  for (auto it = queue_.begin(); it != queue_.end();) {
+    const auto other = store_.find(*it);
+    bool ready = other && other->study && other->study->study_id == part.study_id &&
+                 other->study->isPour() == part.isPour();
+    if (ready && other->study->after) {
+      const auto before = store_.find(*other->study->after);
+      ready = before && before->status == JobStatus::Done;
+    }
+    if (!ready) {
+      ++it;
+      continue;
+    }
+    group.push_back(*it);
+    after_.erase(*it);
+    it = queue_.erase(it);
+  }
+  return group;
+}
+
+void JobQueue::dispatch() {
+  for (;;) {
+    std::vector<std::string> group;
+    std::vector<std::pair<std::string, std::string>> blocked;
+    {
+      std::unique_lock lock(mutex_);
+      while (!stopping_ && (group = nextReadyGroup(blocked)).empty() && blocked.empty()) {
+        if (wake_.wait_for(lock, kStoreRetryInterval) == std::cv_status::timeout && store_.pending() > 0) {
+          lock.unlock();
+          store_.retryPending();
+          lock.lock();
+        }
+      }
+      if (stopping_) {
+        for (auto it = group.rbegin(); it != group.rend(); ++it) queue_.push_front(*it);
+        return;
+      }
+    }
+    for (const auto& [id, why] : blocked) {
+      failBlocked(id, why);
+      changed(id);
+    }
+    if (group.empty()) continue;
+    std::vector<JobRecord> records;
+    for (const auto& id : group)
+      if (auto record = store_.find(id)) records.push_back(std::move(*record));
+    try {
+      settings_.executor->submit(records);
+    } catch (const std::exception& e) {
+      // Slurm cannot be reached (or the store is full): the jobs stay queued, first in line, and are handed
+      // over again shortly.
+      log_.write("error", {{"jobs", group}, {"error", std::string("cannot hand the jobs over: ") + e.what()}});
+      std::unique_lock lock(mutex_);
+      for (auto it = records.rbegin(); it != records.rend(); ++it) {
+        queue_.push_front(it->id);
+        if (it->study && it->study->after) after_[it->id] = *it->study->after;
+      }
+      wake_.wait_for(lock, kStoreRetryInterval, [&] { return stopping_.load(); });
+    }
   }
 }
 

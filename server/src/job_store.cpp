@@ -46,13 +46,14 @@ CREATE TABLE IF NOT EXISTS study_events (
   PRIMARY KEY (study_id, seq)
 );)";
 
-// The columns that tie a job to its study, added to the jobs table of a database made before studies.
-constexpr const char* kStudyColumns[][2] = {
-    {"study_id", "TEXT"}, {"study_member", "INTEGER"}, {"study_part", "TEXT"}, {"after_job", "TEXT"}};
+// Columns added to the jobs table of a database made before them: those that tie a job to its study, and the
+// Slurm job (or array task) a job was handed to.
+constexpr const char* kAddedColumns[][2] = {{"study_id", "TEXT"},   {"study_member", "INTEGER"}, {"study_part", "TEXT"},
+                                            {"after_job", "TEXT"},  {"slurm_job", "TEXT"}};
 
 constexpr const char* kColumns =
     "id, name, job, status, created_at, started_at, finished_at, error, phase, progress, time, density, "
-    "loose_density, mean_cn, records, study_id, study_member, study_part, after_job";
+    "loose_density, mean_cn, records, study_id, study_member, study_part, after_job, slurm_job";
 
 constexpr const char* kStudyRecordColumns = "id, name, study, created_at, cancelled_at";
 
@@ -132,6 +133,7 @@ JobRecord readRow(const Statement& s) {
   if (const auto study = s.optionalText(15)) {
     r.study = StudyPart{*study, static_cast<int>(s.integer(16)), s.text(17), s.optionalText(18)};
   }
+  r.slurm_job = s.optionalText(19);
   return r;
 }
 
@@ -164,7 +166,7 @@ void JobStore::addMissingColumns() {
     Statement s(db_, "PRAGMA table_info(jobs)");
     while (s.step()) present.push_back(s.text(1));
   }
-  for (const auto& [name, type] : kStudyColumns)
+  for (const auto& [name, type] : kAddedColumns)
     if (std::find(present.begin(), present.end(), name) == present.end())
       execute(("ALTER TABLE jobs ADD COLUMN " + std::string(name) + " " + type + ";").c_str());
 }
@@ -188,7 +190,7 @@ void JobStore::insert(const JobRecord& job) {
 }
 
 void JobStore::insertRow(const JobRecord& job) {
-  Statement s(db_, std::string("INSERT INTO jobs (") + kColumns + ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  Statement s(db_, std::string("INSERT INTO jobs (") + kColumns + ") VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   s.bind(1, job.id);
   s.bind(2, job.name);
   s.bind(3, job.job_json);
@@ -209,6 +211,7 @@ void JobStore::insertRow(const JobRecord& job) {
   s.bind(17, part ? std::optional<long>(part->member) : std::nullopt);
   s.bind(18, part ? std::optional<std::string>(part->name) : std::nullopt);
   s.bind(19, part ? part->after : std::nullopt);
+  s.bind(20, job.slurm_job);
   s.step();
 }
 
@@ -331,6 +334,14 @@ void JobStore::setStatus(const std::string& id, JobStatus status, const std::opt
     }
   }
   pending_[id].status = change;
+}
+
+void JobStore::setSlurmJob(const std::string& id, const std::optional<std::string>& slurm_job) {
+  std::lock_guard lock(mutex_);
+  Statement s(db_, "UPDATE jobs SET slurm_job = ? WHERE id = ?");
+  s.bind(1, slurm_job);
+  s.bind(2, id);
+  s.step();
 }
 
 void JobStore::setProgress(const std::string& id, const JobProgress& p) {

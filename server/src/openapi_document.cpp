@@ -38,6 +38,8 @@ json schemas() {
         {"job", {{"type", "object"}, {"description", "the filled-in job"}}},
         {"summary", {{"type", "object"}, {"nullable", true}, {"description", "summary.json when done"}}},
         {"files", {{"type", "array"}, {"items", ref("File")}}},
+        {"slurm_job", {{"type", "string"}, {"nullable", true},
+                       {"description", "the Slurm job (or array task, 123_4) running it, under --executor slurm"}}},
         {"study", {{"type", "object"},
                    {"nullable", true},
                    {"description", "the study the job is part of: one of its shared pours, or one of its members"},

@@ -21,6 +21,7 @@
 #include "cubepack/server/job_store.hpp"
 #include "cubepack/server/progress_hub.hpp"
 #include "cubepack/server/server_log.hpp"
+#include "cubepack/server/slurm_executor.hpp"
 #include "limited_http_server.hpp"
 
 #ifndef CUBEPACK_WEB_DIR
@@ -95,7 +96,14 @@ int runServer(ServeOptions options) {
   signal(SIGPIPE, SIG_IGN);  // a watcher that hangs up is a failed write, not the end of the server
 
   try {
-    const auto jobs_dir = options.data / "jobs";
+    const bool on_slurm = options.executor == "slurm";
+    if (on_slurm && options.shared_dir.empty()) {
+      log.write("refused", {{"error", "--executor slurm needs --shared-dir: a folder the server and the nodes both see"}});
+      return kExitBadInput;
+    }
+    // On Slurm the jobs' folders are where the nodes write them.
+    const auto jobs_dir = on_slurm ? std::filesystem::absolute(options.shared_dir) / "jobs" : options.data / "jobs";
+    std::filesystem::create_directories(options.data);
     std::filesystem::create_directories(jobs_dir);
     // One server per data folder: a second one would run the same queued jobs. The lock goes with the
     // process, however it ends.
@@ -110,7 +118,18 @@ int runServer(ServeOptions options) {
     }
     JobStore store(options.data / "jobs.db");
     ProgressHub hub;
-    JobQueueSettings queue_settings{jobs_dir, options.workers, cores, options.max_queued, {}};
+    std::unique_ptr<SlurmExecutor> slurm;
+    if (on_slurm) {
+      SlurmExecutorSettings slurm_settings;
+      slurm_settings.jobs_dir = jobs_dir;
+      slurm_settings.scripts_dir = std::filesystem::absolute(options.shared_dir) / "slurm";
+      slurm_settings.batch = options.slurm;
+      if (slurm_settings.batch.cubepack.empty()) slurm_settings.batch.cubepack = std::filesystem::read_symlink("/proc/self/exe");
+      slurm_settings.poll = std::chrono::milliseconds(static_cast<long>(options.slurm_poll * 1000));
+      slurm_settings.array_at_once = options.workers;
+      slurm = std::make_unique<SlurmExecutor>(store, hub, log, slurm_settings);
+    }
+    JobQueueSettings queue_settings{jobs_dir, options.workers, cores, options.max_queued, {}, slurm.get()};
     StudyService* study_news = nullptr;  // set below: the queue tells the study service of its jobs' changes
     queue_settings.on_change = [&study_news](const std::string& id) {
       if (study_news) study_news->jobChanged(id);
@@ -123,6 +142,7 @@ int runServer(ServeOptions options) {
     log.write("recovered", {{"queued", recovery.queued},
                             {"resumed", recovery.resumed},
                             {"restarted", recovery.restarted},
+                            {"attached", recovery.attached},
                             {"data", options.data.string()}});
 
     LimitedHttpServer http(options.connections);
@@ -149,6 +169,7 @@ int runServer(ServeOptions options) {
     log.write("listening", {{"host", options.host},
                             {"port", port},
                             {"workers", queue.workers()},
+                            {"executor", options.executor},
                             {"threads_per_job", queue.threadsFor(0)},
                             {"token", options.token.has_value()},
                             {"allowed_hosts", settings.allowed_hosts},

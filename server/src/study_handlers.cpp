@@ -39,6 +39,7 @@ void HttpApi::submitStudy(const Request& req, Response& res, const PathParams&) 
                                {"field", submitted.errors.front().field},
                                {"errors", errors}});
   }
+  if (submitted.unavailable) return sendError(res, 503, *submitted.unavailable + "; nothing was queued, try again later");
   if (submitted.queue_full)
     return sendError(res, 503, "the queue has no room for the study's jobs (" + std::to_string(queue_.queued()) +
                                    " jobs waiting; --max-queued); try again later");

@@ -294,10 +294,11 @@ StudyService::Submitted StudyService::submit(std::string_view body, const StudyL
   std::filesystem::create_directories(folder(record.id));
   writeTextAtomically(folder(record.id) / kStudyFile, toJson(parse.config).dump(2) + "\n");
   const auto result = queue_.submitAll(jobs, [&] { store_.insertStudy(record, jobs); });
-  if (result == JobQueue::SubmitResult::QueueFull) {
+  if (result != JobQueue::SubmitResult::Accepted) {
     std::error_code ec;
     std::filesystem::remove_all(folder(record.id), ec);
-    out.queue_full = true;
+    out.queue_full = result == JobQueue::SubmitResult::QueueFull;
+    if (!out.queue_full) out.unavailable = queue_.unavailable().value_or("the executor cannot take jobs now");
     return out;
   }
   Live* study = live(record.id);

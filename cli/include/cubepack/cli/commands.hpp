@@ -1,6 +1,7 @@
 #pragma once
 // The subcommands of the cubepack executable, callable from tests. Each returns the process exit code.
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 
@@ -14,6 +15,10 @@ struct RunOptions {
   std::optional<std::filesystem::path> out; ///< output folder; default runs/<name>-<YYYYmmdd-HHMMSS>/
   std::optional<int> threads;               ///< overrides the job's "threads"
   bool resume = false;                      ///< continue the job in `out` from its checkpoint (job: out/job.json)
+  bool pour_only = false;                   ///< stop at the end of the pour, leaving loose.h5 (a study's shared pour)
+  std::optional<std::filesystem::path> pour_from;  ///< instead of pouring, start from this loose.h5 (a study member)
+  /// Asked before every step; when true the job checkpoints and the command returns kExitStopped (SIGTERM).
+  std::function<bool()> stop_requested;
   ProgressMeter::Style progress = ProgressMeter::Style::Silent;
 };
 

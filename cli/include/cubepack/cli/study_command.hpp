@@ -1,11 +1,12 @@
 #pragma once
-// `cubepack study`: run a study (a parameter sweep with seeds) on this machine, resumably.
+// `cubepack study`: run a study (a parameter sweep with seeds) on this machine, resumably, or submit it to Slurm.
 #include <cstdio>
 #include <filesystem>
 #include <iosfwd>
 #include <optional>
 
 #include "cubepack/cli/progress_meter.hpp"
+#include "cubepack/cluster/batch_script.hpp"
 #include "cubepack/jobs/study_config.hpp"
 
 namespace cubepack {
@@ -18,6 +19,8 @@ struct StudyCommandOptions {
   int threads = 1;                             ///< OpenMP threads per job
   int max_members = StudyLimits{}.max_members;  ///< members the study may have
   ProgressMeter::Style progress = ProgressMeter::Style::Silent;
+  bool slurm = false;                          ///< submit it to Slurm (slurm_study.hpp) instead of running it here
+  cluster::BatchSettings slurm_batch;          ///< with `slurm`: partition, #SBATCH options, set-up, cubepack's path
 };
 
 /// Messages and the closing table on `out`, errors (`field: message`) on `err`, progress on `progress_out`.

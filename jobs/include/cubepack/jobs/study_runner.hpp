@@ -45,6 +45,10 @@ struct StudyRunOutcome {
   StudySummary summary;
 };
 
+/// Make OUT/members/, OUT/pours/ and OUT/study.json (the study filled in); throws std::runtime_error when OUT
+/// holds another study (its study.json differs) or a file cannot be written.
+void prepareStudyFolder(const StudyParse& study, const std::filesystem::path& out);
+
 /// Throws std::runtime_error when OUT holds another study (its study.json differs) or a file cannot be written.
 StudyRunOutcome runStudy(const StudyParse& study, const StudyRunOptions& options);
 

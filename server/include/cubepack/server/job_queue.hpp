@@ -2,7 +2,8 @@
 // The queue of submitted jobs and the workers that run them, in submission order, through the same job runner
 // as `cubepack run`, each into DATA/jobs/<id>/. A running job is stopped within one time step, whatever its size
 // (for a cancel, which removes its checkpoint, or when the server stops, in which case it checkpoints and stays
-// queued for the next start).
+// queued for the next start). With an executor (executor.hpp) the queue runs no workers: it hands each job to
+// the executor as it becomes ready, a study's ready pours or members together.
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -15,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "cubepack/server/executor.hpp"
 #include "cubepack/server/job_record.hpp"
 #include "cubepack/server/job_store.hpp"
 #include "cubepack/server/progress_hub.hpp"
@@ -29,6 +31,8 @@ struct JobQueueSettings {
   std::size_t max_queued = 100;     ///< jobs waiting, beyond which a submission is refused (-)
   /// Called after each status change of a job (from the thread that made it, without the queue's lock).
   std::function<void(const std::string& id)> on_change;
+  /// Where the jobs run instead of the workers (e.g. Slurm); none: the workers run them.
+  Executor* executor = nullptr;
 };
 
 /// What the queue recovered from the store on start.
@@ -36,6 +40,7 @@ struct Recovery {
   std::vector<std::string> queued;   ///< still waiting
   std::vector<std::string> resumed;  ///< were running: go on from their checkpoint
   std::vector<std::string> restarted;  ///< were running before their first checkpoint: start again
+  std::vector<std::string> attached;   ///< handed to the executor before: taken up again, not run twice
 };
 
 class JobQueue {
@@ -48,8 +53,9 @@ class JobQueue {
   /// Put back the jobs the store holds as queued or running (in submission order), then start the workers.
   Recovery start();
 
-  enum class SubmitResult { Accepted, QueueFull };
-  /// Store the job as queued and queue it, unless the queue is full.
+  enum class SubmitResult { Accepted, QueueFull, Unavailable };
+  /// Store the job as queued and queue it, unless the queue is full (or the executor cannot be reached:
+  /// unavailable() says why).
   SubmitResult submit(const JobRecord& job);
   /// Queue several jobs at once, all or none, after `store_them` has stored them (as queued) in one go. A job
   /// whose study part names an `after` job waits for that one to be done (and fails if it ends otherwise).
@@ -66,6 +72,9 @@ class JobQueue {
   /// The latest progress of a running job (fresher than the store's copy).
   [[nodiscard]] std::optional<JobProgress> liveProgress(const std::string& id);
 
+  /// Why the executor cannot take jobs now; none when it can (always, for the workers).
+  [[nodiscard]] std::optional<std::string> unavailable();
+
   [[nodiscard]] std::size_t queued();
   [[nodiscard]] std::size_t running();
   [[nodiscard]] int workers() const { return settings_.workers; }
@@ -81,6 +90,11 @@ class JobQueue {
     JobProgress progress;
   };
   void work();
+  /// The executor's hand-over: each ready job (a study's ready pours or members together) goes to it.
+  void dispatch();
+  /// The first ready job and, when it is a study's, the study's other ready jobs of its kind (the mutex held).
+  std::vector<std::string> nextReadyGroup(std::vector<std::pair<std::string, std::string>>& blocked);
+  void failBlocked(const std::string& id, const std::string& why);
   void runOne(const std::string& id);
   /// The first queued job that may start now (the mutex held); a job whose `after` job ended without being
   /// done is taken too, and `blocked_by` says how that one ended.

@@ -47,6 +47,7 @@ struct JobRecord {
   std::optional<std::string> error;        ///< why it failed
   JobProgress progress;
   std::optional<StudyPart> study;          ///< when the job is part of a study
+  std::optional<std::string> slurm_job;    ///< the Slurm job (or array task) running it, under --executor slurm
 };
 
 }  // namespace cubepack::server

@@ -47,6 +47,9 @@ class JobStore {
   /// cleared when the job is queued again). Kept in memory when the disk is full.
   void setStatus(const std::string& id, JobStatus status, const std::optional<std::string>& error = std::nullopt);
   void setProgress(const std::string& id, const JobProgress& progress);
+  /// The Slurm job (or array task, "123_4") the job was handed to; none: not (or no longer) Slurm's. Throws
+  /// StoreFull when the disk is full (the job is then not handed over).
+  void setSlurmJob(const std::string& id, const std::optional<std::string>& slurm_job);
 
   /// A study and its jobs (pours and members), all or nothing. Throws StoreFull when the disk is full.
   void insertStudy(const StudyRecord& study, const std::vector<JobRecord>& jobs);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "cubepack/cluster/batch_script.hpp"
 #include "cubepack/jobs/job_submission.hpp"
 #include "cubepack/server/connection_registry.hpp"
 
@@ -26,6 +27,10 @@ struct ServeOptions {
   std::vector<std::string> allow_hosts;    ///< Host names (or addresses) of this server besides loopback
   std::vector<std::string> allow_origins;  ///< origins whose pages may use the API (CORS); none by default
   ConnectionLimits connections;            ///< connections at once, per client, and their timeouts
+  std::string executor = "local";          ///< "local": this machine's workers; "slurm": sbatch to a cluster
+  std::filesystem::path shared_dir;        ///< slurm: a folder the server and the nodes both see (jobs/, slurm/)
+  cluster::BatchSettings slurm;            ///< slurm: partition, #SBATCH options, set-up lines, cubepack's path
+  double slurm_poll = 5;                   ///< slurm: seconds between squeue calls
 };
 
 /// Run the server until SIGTERM/SIGINT; returns the exit code (2 for bad options, 1 if it cannot start).

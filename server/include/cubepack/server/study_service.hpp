@@ -41,6 +41,7 @@ class StudyService {
     std::optional<StudyRecord> study;  ///< when accepted
     std::vector<ConfigError> errors;   ///< why not, each with its field path in the study
     bool queue_full = false;           ///< valid, but the queue has no room for its jobs
+    std::optional<std::string> unavailable;  ///< valid, but the executor cannot take jobs now: why
   };
   /// Check the study (as `cubepack study` does, with these limits), then store and queue its jobs.
   /// Throws StoreFull when the disk is full (nothing is stored).
