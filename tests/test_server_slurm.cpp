@@ -219,15 +219,28 @@ TEST_F(ServerSlurm, TaskKilledAndRequeuedResumesFromItsCheckpointAndEndsBitForBi
   auto c = startServer().client();
   json job = smallJob();
   job["name"] = "killed";
-  job["vibration"]["cycles"] = 6;
+  job["vibration"]["cycles"] = 20;
   job["output"]["checkpoint_every"] = 0.5;
   const std::string id = submit(c, job);
   ASSERT_FALSE(id.empty());
   const json running = waitRunning(c, id, true);
   ASSERT_EQ(running["status"], "running") << running.dump(2);
   const std::string slurm = running["slurm_job"];
-  // The node's processes die at once, as when a node fails; then the job goes back to Slurm's queue.
-  test_support::SlurmCluster::run("scancel --batch --signal=KILL " + slurm);
+  // The job's processes (the batch shell and cubepack) die at once, as when its node fails; then the job goes
+  // back to Slurm's queue.
+  std::istringstream shells(test_support::SlurmCluster::run("scontrol listpids " + slurm + " | awk 'NR>1 {print $1}'"));
+  std::vector<pid_t> pids;
+  for (pid_t pid = 0; shells >> pid;) {
+    std::istringstream children(test_support::SlurmCluster::run("pgrep -P " + std::to_string(pid)));
+    for (pid_t child = 0; children >> child;) pids.push_back(child);
+    pids.push_back(pid);
+  }
+  int killed = 0;
+  for (const pid_t pid : pids) {
+    const std::string name = readText("/proc/" + std::to_string(pid) + "/comm");
+    if (name.rfind("bash", 0) == 0 || name.rfind("cubepack", 0) == 0) killed += ::kill(pid, SIGKILL) == 0;
+  }
+  ASSERT_GE(killed, 2) << "the batch shell and cubepack";
   for (int i = 0; i < 100; ++i) {
     const std::string state = test_support::SlurmCluster::run("squeue --noheader --array --states=all --format=%T --job " + slurm);
     if (state.find("RUNNING") == std::string::npos) break;

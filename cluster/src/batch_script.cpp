@@ -85,7 +85,12 @@ std::string batchScript(const BatchSettings& settings, const std::string& name, 
   s << "echo \"" << kAttemptStarted << " $(date -u +%Y-%m-%dT%H:%M:%SZ) job ${SLURM_JOB_ID:-?} on ${SLURMD_NODENAME:-?} restart ${SLURM_RESTART_COUNT:-0}\" >>" << kExitRecord << "\n";
   s << "threads=${SLURM_CPUS_PER_TASK:-${SLURM_CPUS_ON_NODE:-1}}\n";
   s << "cubepack=" << quoted(settings.cubepack.string()) << "\n";
-  s << "if [ -f " << result_file::kCheckpoint << " ]; then\n";
+  // A task requeued after its job had finished (killed while recording its end) does not run it again.
+  s << "if [ \"$mode\" != --pour-only ] && [ -f " << result_file::kSummary << " ] && [ -f " << result_file::kResult
+    << " ]; then\n";
+  s << "  echo \"cubepack-slurm: already finished (" << result_file::kSummary << " is there)\"\n";
+  s << "  true &\n";
+  s << "elif [ -f " << result_file::kCheckpoint << " ]; then\n";
   s << "  echo \"cubepack-slurm: resuming from " << result_file::kCheckpoint << "\"\n";
   // A pour goes on as a pour; a member's pour_from served only its start.
   s << "  resume_mode=-; [ \"$mode\" = --pour-only ] && resume_mode=--pour-only\n";

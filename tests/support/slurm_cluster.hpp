@@ -173,6 +173,8 @@ class SlurmCluster {
     std::ofstream out(conf());
     out << "ClusterName=cubepacktest\nSlurmctldHost=" << host << "\n"
         << "SlurmUser=root\nSlurmdUser=root\nAuthType=auth/munge\n"
+        // A requeued job waits this long before it may start again (120 s by default).
+        << "AuthInfo=cred_expire=10\n"
         << "StateSaveLocation=" << d << "/state\nSlurmdSpoolDir=" << d << "/spool\n"
         << "SlurmctldPidFile=" << d << "/slurmctld.pid\nSlurmdPidFile=" << d << "/slurmd.pid\n"
         << "SlurmctldLogFile=" << d << "/slurmctld.log\nSlurmdLogFile=" << d << "/slurmd.log\n"
