@@ -215,7 +215,8 @@ TEST_F(ServerSlurm, CancelOfARunningJobScancelsIt) {
   EXPECT_FALSE(fs::exists(shared() / "jobs" / id / "checkpoint.h5")) << "nothing to resume, as a local cancel";
 }
 
-TEST_F(ServerSlurm, TaskKilledAndRequeuedResumesFromItsCheckpointAndEndsBitForBit) {
+// Two whole runs of a 20-cycle job (on the cluster, killed and resumed, and here): Release only.
+TEST_F(ServerSlurm, TaskKilledAndRequeuedResumesFromItsCheckpointAndEndsBitForBitSlow) {
   auto c = startServer().client();
   json job = smallJob();
   job["name"] = "killed";
