@@ -6,8 +6,10 @@
 BUILD_DIR ?= build
 ASAN_DIR ?= build-asan
 JOBS ?= $(shell nproc)
-# Tests whose name contains this are skipped in the sanitizer build (too slow there).
-ASAN_EXCLUDE ?= Slow
+# Tests whose name matches this are skipped in the sanitizer build: the slow ones, and those that drive a real
+# one-node Slurm cluster (their waits are set for the Release build's speed; the Slurm parts' own tests still
+# run there).
+ASAN_EXCLUDE ?= Slow|ServerSlurm|SlurmCli
 
 .PHONY: all setup configure build run test test-asan bench clean
 
