@@ -97,6 +97,14 @@ INSTANTIATE_TEST_SUITE_P(
                  },
                  {"vary.vibration.frequency",
                   "has 3 values and vary.vibration.amplitude 2; zip takes their i-th values together, so they must have as many"}},
+        BadStudy{"zip_point_twice",
+                 [](ordered_json& s) {
+                   // An axis may repeat a value under zip (amplitude 1e-4 twice) while the points differ; a point
+                   // whose values all repeat an earlier one's may not.
+                   s["combine"] = "zip";
+                   s["vary"] = {{"vibration.amplitude", {1e-4, 1e-4, 2e-4, 1e-4}}, {"vibration.frequency", {50, 40, 30, 40}}};
+                 },
+                 {"vary.vibration.amplitude[3]", "point 3 has the values of an earlier point"}},
         BadStudy{"seeds_zero", [](ordered_json& s) { s["seeds"] = 0; }, {"seeds", "a count of seeds must lie in [1, 1000]"}},
         BadStudy{"seeds_twice", [](ordered_json& s) { s["seeds"] = {3, 3}; }, {"seeds[1]", "seed 3 is given twice"}},
         BadStudy{"seeds_negative", [](ordered_json& s) { s["seeds"] = {-1}; },
@@ -249,7 +257,7 @@ TEST(Study, ExampleStudiesReadAndExpand) {
     EXPECT_GE(study.members.size(), 9u) << entry.path();
     ++studies;
   }
-  EXPECT_EQ(studies, 5);
+  EXPECT_EQ(studies, 6);
 }
 
 // ---- the command ----

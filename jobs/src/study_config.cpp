@@ -116,13 +116,7 @@ void readAxes(const ordered_json& j, StudyConfig& study, std::vector<ConfigError
     }
     StudyAxis axis;
     axis.field = field;
-    std::set<std::string> names;
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      const json value = json::parse(values[i].dump());
-      if (!names.insert(studyValueText(value)).second)
-        errors.push_back({at + "[" + std::to_string(i) + "]", "value " + studyValueText(value) + " is given twice"});
-      axis.values.push_back(value);
-    }
+    for (const auto& value : values) axis.values.push_back(json::parse(value.dump()));
     study.axes.push_back(std::move(axis));
   }
 }
@@ -185,6 +179,27 @@ StudyParse parseStudy(const ordered_json& j, const StudyLimits& limits) {
                           "has " + std::to_string(study.axes[k].values.size()) + " values and vary." +
                               study.axes[0].field + " " + std::to_string(study.axes[0].values.size()) +
                               "; zip takes their i-th values together, so they must have as many"});
+  }
+  // No two points alike: every combination needs each axis's values distinct; zip needs the i-th values of the
+  // axes, taken together, distinct (one axis may repeat a value that another axis tells apart).
+  if (errors.empty()) {
+    const std::size_t tuples = study.zip && !study.axes.empty() ? study.axes[0].values.size() : 0;
+    std::set<std::string> seen_tuples;
+    for (std::size_t i = 0; i < tuples; ++i) {
+      std::string tuple;
+      for (const StudyAxis& axis : study.axes) tuple += studyValueText(axis.values[i]) + "\n";
+      if (!seen_tuples.insert(tuple).second)
+        errors.push_back({"vary." + study.axes[0].field + "[" + std::to_string(i) + "]",
+                          "point " + std::to_string(i) + " has the values of an earlier point"});
+    }
+    for (std::size_t k = 0; !study.zip && k < study.axes.size(); ++k) {
+      std::set<std::string> names;
+      for (std::size_t i = 0; i < study.axes[k].values.size(); ++i) {
+        const std::string text = studyValueText(study.axes[k].values[i]);
+        if (!names.insert(text).second)
+          errors.push_back({"vary." + study.axes[k].field + "[" + std::to_string(i) + "]", "value " + text + " is given twice"});
+      }
+    }
   }
   if (!errors.empty()) return out;
 
