@@ -38,7 +38,7 @@ test-asan: setup
 	cmake -S . -B $(ASAN_DIR) -DCUBEPACK_SANITIZE=ON -DCUBEPACK_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1"
 	cmake --build $(ASAN_DIR) -j$(JOBS)
-	ctest --test-dir $(ASAN_DIR) --output-on-failure -j2 -E $(ASAN_EXCLUDE)
+	ctest --test-dir $(ASAN_DIR) --output-on-failure -j2 -E '$(ASAN_EXCLUDE)'
 
 bench: build
 	./bench/run.sh
