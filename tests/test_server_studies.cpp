@@ -214,7 +214,7 @@ TEST_F(ServerStudies, BadStudiesAreRefusedWithTheirFieldAndNothingIsStored) {
   EXPECT_TRUE(parseBody(c.Get("/api/jobs"))["jobs"].empty());
 }
 
-TEST_F(ServerStudies, CancelStopsTheQueuedAndRunningMembersAtOnce) {
+TEST_F(ServerStudies, CancelStopsTheQueuedAndRunningMembersAtOnceSlow) {
   json study = twoMemberStudy();
   study["base"]["vibration"]["cycles"] = 5000;  // members that run far longer than the test waits
   ServerProcess server(work_ / "data", {"--workers", "1"});
