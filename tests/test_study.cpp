@@ -169,6 +169,22 @@ TEST(Study, ZipPairsTheValuesOfItsAxes) {
   for (const StudyMember& m : parse.members) EXPECT_NEAR(m.job.packing().job.vibration.gamma, 2.0, 1e-4);
 }
 
+TEST(Study, ManyAxesNameTheMembersByTheirPointSoTheFoldersStayShort) {
+  ordered_json s = tinyStudy();
+  s["combine"] = "zip";
+  s["vary"] = {{"material.sliding_friction", {0.3, 0.6}},   {"wall_material.sliding_friction", {0.3, 0.6}},
+               {"material.rolling_friction", {0.002, 0.02}}, {"wall_material.rolling_friction", {0.002, 0.02}},
+               {"material.damping_normal", {0.3, 0.1}},     {"wall_material.damping_normal", {0.3, 0.1}},
+               {"material.youngs_modulus", {1e7, 1e8}},     {"wall_material.youngs_modulus", {1e7, 1e8}}};
+  s["seeds"] = 2;
+  const StudyParse parse = parseStudy(s);
+  ASSERT_TRUE(parse.ok()) << toString(parse.errors.front());
+  ASSERT_EQ(parse.members.size(), 4u);
+  EXPECT_EQ(parse.members[0].name, "point=0_seed=1");
+  EXPECT_EQ(parse.members[3].name, "point=1_seed=2");
+  EXPECT_EQ(parse.members[3].job.name, "tiny/point=1_seed=2");
+}
+
 // ---- grouping over seeds ----
 
 MemberRow row(const StudyMember& m, const std::string& pour, double loose, double final_density, double p4, int cubes) {

@@ -28,6 +28,8 @@ bool isFieldPath(const std::string& path) {
 }
 
 
+constexpr std::size_t kMaxValuesNameLength = 120;
+
 /// A member's folder name: the values said, characters a file name can hold.
 std::string safeName(const std::string& name) {
   std::string out;
@@ -257,6 +259,9 @@ StudyParse parseStudy(const ordered_json& j, const StudyLimits& limits) {
           report(m, points[p], {study.axes[k].field, "lies inside a field of the base job that is not an object"});
         }
       }
+      // A folder name holds at most 255 bytes, and the pour's file names add to it: many axes name the member
+      // by its point (summary.csv's "point"; members.csv has the values).
+      if (name.size() > kMaxValuesNameLength) name = "point=" + std::to_string(p) + "_";
       m.name = safeName(name + "seed=" + std::to_string(seed));
       job["seed"] = seed;
       job["name"] = study.name + "/" + m.name;
