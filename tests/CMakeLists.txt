@@ -32,6 +32,40 @@ if(CUBEPACK_SANITIZE)
   set(CUBEPACK_TEST_ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_mesa.supp")
 endif()
 
+# Under the sanitizers the tests' own code is built with AddressSanitizer alone: UndefinedBehaviorSanitizer, which
+# stays on for every layer they test (and is linked in), makes the GoogleTest and nlohmann-json templates in each test
+# file compile about four times slower, and the tests' own arithmetic is not what the sanitizer build is for.
+if(CUBEPACK_SANITIZE)
+  get_directory_property(CUBEPACK_TEST_DIRECTORY_OPTIONS COMPILE_OPTIONS)
+  list(TRANSFORM CUBEPACK_TEST_DIRECTORY_OPTIONS REPLACE "^-fsanitize=address,undefined$" "-fsanitize=address")
+  list(REMOVE_ITEM CUBEPACK_TEST_DIRECTORY_OPTIONS -fno-sanitize-recover=undefined)
+  set_directory_properties(PROPERTIES COMPILE_OPTIONS "${CUBEPACK_TEST_DIRECTORY_OPTIONS}")
+endif()
+
+# The tests' own code is not where the time goes (the layers they call are built at the build type's level), and
+# each file instantiates much of GoogleTest and nlohmann-json: they compile at -O1, most of their build time.
+set(CUBEPACK_TEST_COMPILE_OPTIONS -O1)
+
+# The headers every test parses, precompiled once per build tree: Eigen, GoogleTest, nlohmann-json and the standard
+# library for all, cpp-httplib too for the tests that link it. Each precompiled header belongs to an object library
+# with the usage requirements of the tests that reuse it (GCC takes a precompiled header only if the flags match;
+# -Winvalid-pch, which CMake adds, says when it does not). Eigen comes before cpp-httplib, whose <resolv.h> makes
+# `_res`, a name Eigen's headers use, a macro.
+set(CUBEPACK_TEST_HEADERS <Eigen/Core> <Eigen/Geometry> <gtest/gtest.h> <nlohmann/json.hpp>
+  <algorithm> <chrono> <cmath> <filesystem> <fstream> <functional> <map> <optional> <set> <sstream> <string>
+  <thread> <vector>)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/precompiled_headers.cpp CONTENT "")
+add_library(cubepack_test_headers OBJECT ${CMAKE_CURRENT_BINARY_DIR}/precompiled_headers.cpp)
+target_link_libraries(cubepack_test_headers PRIVATE cubepack_engine nlohmann_json::nlohmann_json GTest::gtest)
+target_precompile_headers(cubepack_test_headers PRIVATE ${CUBEPACK_TEST_HEADERS})
+add_library(cubepack_test_headers_http OBJECT ${CMAKE_CURRENT_BINARY_DIR}/precompiled_headers.cpp)
+target_link_libraries(cubepack_test_headers_http PRIVATE cubepack_engine nlohmann_json::nlohmann_json GTest::gtest
+  PkgConfig::HTTPLIB)
+target_precompile_headers(cubepack_test_headers_http PRIVATE ${CUBEPACK_TEST_HEADERS} <httplib.h>)
+foreach(headers cubepack_test_headers cubepack_test_headers_http)
+  target_compile_options(${headers} PRIVATE ${CUBEPACK_TEST_COMPILE_OPTIONS})
+endforeach()
+
 file(GLOB CUBEPACK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${CUBEPACK_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
@@ -46,6 +80,12 @@ foreach(source ${CUBEPACK_TEST_SOURCES})
   endforeach()
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${CUBEPACK_TEST_LINK_${layer}} GTest::gtest GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${CUBEPACK_TEST_COMPILE_OPTIONS})
+  if("PkgConfig::HTTPLIB" IN_LIST CUBEPACK_TEST_LINK_${layer})
+    target_precompile_headers(${name} REUSE_FROM cubepack_test_headers_http)
+  else()
+    target_precompile_headers(${name} REUSE_FROM cubepack_test_headers)
+  endif()
   target_compile_definitions(${name} PRIVATE CUBEPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(layer IN_LIST CUBEPACK_TEST_LAYERS_RUNNING_CUBEPACK)
     target_compile_definitions(${name} PRIVATE CUBEPACK_BINARY="$<TARGET_FILE_DIR:cubepack>/cubepack")

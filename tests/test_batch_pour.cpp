@@ -87,7 +87,7 @@ TEST(BatchPour, EveryParticleGoesInClearOfTheBed) {
   EXPECT_FALSE(p.protocolState().settle_timed_out);
 }
 
-TEST(BatchPour, ImpactSpeedIsBoundedByOneBatchFallWhileTheColumnsGrows) {
+TEST(BatchPour, ImpactSpeedIsBoundedByOneBatchFallWhileTheColumnsGrowsSlow) {
   // A batch's lowest points lie drop_height to drop_height + batch_height above the bed top (the highest
   // particle's top). A body may land lower than that top, beside the particle that stands highest: by the
   // depth of the bed's surface relief, two to three particle sizes in a loose bed of cubes (a cube standing on

@@ -187,9 +187,11 @@ TEST(Study, ManyAxesNameTheMembersByTheirPointSoTheFoldersStayShort) {
 
 // ---- grouping over seeds ----
 
-MemberRow row(const StudyMember& m, const std::string& pour, double loose, double final_density, double p4, int cubes) {
+MemberRow row(const StudyMember& m, const std::string& pour, double loose, double final_density, double p4, int cubes,
+              double loose_p4 = 0) {
   PackingResult r;
   r.loose.density.solid = loose;
+  r.loose.orientation.p4 = loose_p4;
   r.final_packing.density.solid = final_density;
   r.final_packing.orientation.p4 = p4;
   r.final_packing.orientation.bodies.assign(static_cast<std::size_t>(cubes), 0);
@@ -203,15 +205,16 @@ TEST(Study, GroupsOverSeedsAsATableWorkedByHand) {
   const StudyParse study = parseStudy(s);
   ASSERT_TRUE(study.ok());
   const auto& m = study.members;
-  // Three pours (one per seed), loose 0.58, 0.60, 0.62; final densities per point and seed below. With 400 cubes
-  // in the region the random P4 baseline is 3.5 sqrt(4 / (21 400)) = 0.07638.
+  // Three pours (one per seed), loose 0.58, 0.60, 0.62, each with the P4 of a poured bed, 0.12; final densities
+  // per point and seed below. With 400 cubes in the region the random P4 baseline is the pour's P4 plus
+  // 3.5 sqrt(4 / (21 400)) = 0.07638: 0.19638.
   const double finals[3][3] = {{0.60, 0.62, 0.64}, {0.64, 0.66, 0.65}, {0.70, 0.70, 0.70}};
-  const double p4s[3] = {0.05, 0.07, 0.30};  // the last point has ordered
+  const double p4s[3] = {0.15, 0.19, 0.30};  // the last point has ordered; the first two are above 0.0764, not 0.196
   const double looses[3] = {0.58, 0.60, 0.62};
   std::vector<MemberRow> rows;
   for (const StudyMember& member : m)
     rows.push_back(row(member, "seed=" + std::to_string(member.seed), looses[member.seed - 1],
-                       finals[member.point][member.seed - 1], p4s[member.point], 400));
+                       finals[member.point][member.seed - 1], p4s[member.point], 400, 0.12));
   rows.back() = pendingRow(m.back(), "seed=3", MemberStatus::Failed, "boom");  // point 2, seed 3: no result
   const StudySummary summary = summarizeStudy(study, rows);
   ASSERT_EQ(summary.points.size(), 3u);
@@ -229,10 +232,13 @@ TEST(Study, GroupsOverSeedsAsATableWorkedByHand) {
   EXPECT_NEAR(summary.rlp->value, 0.60, 1e-12);
   EXPECT_NEAR(summary.rlp->sd, 0.02, 1e-12);
   ASSERT_TRUE(summary.rcp);
-  EXPECT_EQ(summary.rcp->point, 1);                         // 0.70 is denser, but ordered (P4 0.30 > 0.0764)
+  EXPECT_EQ(summary.rcp->point, 1);                         // 0.70 is denser, but ordered (P4 0.30 > 0.196)
   EXPECT_NEAR(summary.rcp->value, 0.65, 1e-12);
   EXPECT_NEAR(summary.rcp->sd, 0.01, 1e-12);
   EXPECT_NEAR(p4RandomLimit(400), 0.0763763, 1e-6);
+  const int p4_random = memberQuantity("p4_random");
+  EXPECT_NEAR(summary.points[0].mean[p4_random], 0.12 + 0.0763763, 1e-6);
+  EXPECT_NEAR(summary.points[0].mean[memberQuantity("loose_p4")], 0.12, 1e-12);
   const ordered_json j = summaryJson(study.config, summary);
   EXPECT_EQ(j["rcp"]["values"]["vibration.gamma"], 2);
   EXPECT_EQ(j["points"][0]["quantities"]["final_density"]["n"], 3);
@@ -240,7 +246,7 @@ TEST(Study, GroupsOverSeedsAsATableWorkedByHand) {
 
 // ---- one pour per seed ----
 
-TEST(Study, SameSeedTwoGammasPourTheSameLoosePackingBitForBit) {
+TEST(Study, SameSeedTwoGammasPourTheSameLoosePackingBitForBitSlow) {
   auto loose = [](double gamma) {
     ordered_json s = tinyStudy();
     s["vary"] = {{"vibration.gamma", {gamma}}};

@@ -19,6 +19,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 enum Quantity {
   kLoose, kLooseError, kLooseHull, kLooseHullError, kLooseSphereUnion, kLooseSphereUnionError, kLooseWholeBed,
+  kLooseP4,
   kFinal, kFinalError, kFinalHull, kFinalHullError, kFinalSphereUnion, kFinalSphereUnionError, kFinalWholeBed,
   kGain, kMeanCn, kP4, kS2, kFaceFace, kEdgeFace, kVertexFace, kBedHeight, kCubes, kP4Random,
   kSideAligned, kFloorAligned, kTimeStep, kSimulatedTime, kWallTime, kQuantityCount
@@ -57,7 +58,7 @@ const char* memberStatusName(MemberStatus status) {
 const std::vector<std::string>& memberQuantityNames() {
   static const std::vector<std::string> names = {
       "loose_density", "loose_density_error", "loose_hull", "loose_hull_error", "loose_sphere_union",
-      "loose_sphere_union_error", "loose_whole_bed",
+      "loose_sphere_union_error", "loose_whole_bed", "loose_p4",
       "final_density", "final_density_error", "final_hull", "final_hull_error", "final_sphere_union",
       "final_sphere_union_error", "final_whole_bed",
       "density_gain", "mean_cn", "p4", "s2", "face_face", "edge_face", "vertex_face", "bed_height",
@@ -99,6 +100,7 @@ MemberRow memberRow(const StudyMember& member, const std::string& pour, const Pa
   q[kLooseSphereUnion] = loose.density.sphere_union;
   q[kLooseSphereUnionError] = loose.density.sphere_union_error;
   q[kLooseWholeBed] = loose.whole_bed_density;
+  q[kLooseP4] = loose.orientation.p4;
   q[kFinal] = fin.density.solid;
   q[kFinalError] = fin.density.solid_error;
   q[kFinalHull] = fin.density.hull;
@@ -120,7 +122,9 @@ MemberRow memberRow(const StudyMember& member, const std::string& pour, const Pa
   q[kBedHeight] = fin.bed.height;
   const int cubes = static_cast<int>(fin.orientation.bodies.size());
   q[kCubes] = cubes;
-  q[kP4Random] = p4RandomLimit(cubes);
+  // A poured bed is not isotropic (cubes land face-down more often than at random: P4 0.1-0.2 for a few hundred
+  // cubes), and the paper counts it as random: order is what vibration adds to the pour's own P4.
+  q[kP4Random] = std::isfinite(loose.orientation.p4) ? loose.orientation.p4 + p4RandomLimit(cubes) : kNaN;
   // The cubes whose centres lie within a of a side wall or of the floor: their first layer of cubes.
   q[kSideAligned] = analysis::alignedWithin(fin.wall_order.side, fin.length_scale);
   q[kFloorAligned] = analysis::alignedWithin(fin.wall_order.floor, fin.length_scale);
@@ -199,7 +203,8 @@ StudySummary summarizeStudy(const StudyParse& study, const std::vector<MemberRow
     rcp.count = best->count[kFinal];
     rcp.point = best->point;
     rcp.rule = "highest mean final density (true cube, sampling region) among the points whose mean P4 stays within "
-               "the random baseline (" + number(kP4RandomBand) + " sd of the P4 of as many random cubes)";
+               "the random baseline (the P4 of their pours plus " + number(kP4RandomBand) +
+               " sd of the P4 of as many random cubes)";
     out.rcp = rcp;
   } else {
     out.rcp_missing = ordered > 0 ? "every finished point has ordered beyond the random baseline of P4"

@@ -21,8 +21,9 @@ enum class MemberStatus { Queued, Running, Done, Failed, Cancelled };
 [[nodiscard]] const char* memberStatusName(MemberStatus status);
 
 /// The quantities of a member, in the order of members.csv's columns (densities true cube unless named
-/// hull, sphere_union or whole_bed; fractions of the touching cube pairs; p4_random the cubatic order of as many
-/// randomly oriented cubes may show, see p4RandomLimit).
+/// hull, sphere_union or whole_bed; fractions of the touching cube pairs; loose_p4 the pour's cubatic order;
+/// p4_random the largest final P4 still counted random: loose_p4 plus what as many randomly oriented cubes may show,
+/// see p4RandomLimit).
 [[nodiscard]] const std::vector<std::string>& memberQuantityNames();
 /// The index of quantity `name` in memberQuantityNames(); throws std::out_of_range for an unknown name.
 [[nodiscard]] int memberQuantity(const std::string& name);
