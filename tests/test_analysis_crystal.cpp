@@ -108,7 +108,9 @@ TEST(AnalysisCrystal, PerfectOrder) {
 TEST(AnalysisCrystal, RdfPeaksAtLatticeDistances) {
   const PackingAnalysis r = analyzePacking(theCrystal(), crystalSettings());
   const RadialDistribution& g = r.rdf;
-  EXPECT_EQ(g.reference_bodies, 27);  // centres in [-1.3a, 1.3a]^2 x [4.2a, ~6.8a]
+  // The region, [-3.5a, 3.5a]^2 x [2a, 9a], lies 2a inside the crystal on every face, so a reference needs only
+  // lie r_max - 2a = 0.2a inside it: its neighbours outside the region are the crystal's.
+  EXPECT_EQ(g.reference_bodies, 343);  // centres in [-3.3a, 3.3a]^2 x [2.2a, 8.8a]
   ASSERT_EQ(g.r.size(), 44u);
   // Shell k covers [0.05k, 0.05(k+1)) a; neighbours at (1 - 1e-4) x {1, sqrt2, sqrt3, 2} a, 6, 12, 8, 6 of them.
   const int peak[4] = {19, 28, 34, 39};
@@ -116,7 +118,7 @@ TEST(AnalysisCrystal, RdfPeaksAtLatticeDistances) {
   for (std::size_t k = 0; k < g.r.size(); ++k) {
     long expected = 0;
     for (int p = 0; p < 4; ++p)
-      if (static_cast<int>(k) == peak[p]) expected = 27L * neighbours[p];
+      if (static_cast<int>(k) == peak[p]) expected = 343L * neighbours[p];
     EXPECT_EQ(g.counts[k], expected) << "shell " << k;
     if (expected > 0) {
       EXPECT_GT(g.g[k], 2.0);  // 6 neighbours at 2a: g = 6 / (4 pi 4 x 0.05) = 2.4

@@ -44,7 +44,7 @@ TEST_F(ServerEstimate, DefaultsAreWhatValidatePrintsForTheDefaultJob) {
   ASSERT_EQ(validate.code, 0) << validate.err;
   EXPECT_EQ(defaults, json::parse(validate.out));
   EXPECT_EQ(defaults["name"], "default");
-  EXPECT_EQ(defaults["particle"]["count"], 400);
+  EXPECT_EQ(defaults["particle"]["count"], 600);
 
   // The default job is one this server takes as it is.
   auto answer = estimate(c, defaults);

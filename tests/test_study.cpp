@@ -279,7 +279,7 @@ TEST(Study, ExampleStudiesReadAndExpand) {
     EXPECT_GE(study.members.size(), 9u) << entry.path();
     ++studies;
   }
-  EXPECT_EQ(studies, 6);
+  EXPECT_EQ(studies, 9);
 }
 
 // ---- the command ----

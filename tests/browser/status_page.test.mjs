@@ -154,13 +154,13 @@ async function main() {
   for (const [name, value] of Object.entries(prefilled)) {
     check(await page.inputValue(`[name="${name}"]`) === String(value), `the form's ${name} is the default job's (${value})`);
   }
-  check(defaults.particle.count === 400, 'the default job is examples/default.json (400 cubes)');
+  check(defaults.particle.count === 600, 'the default job is examples/default.json (600 cubes)');
 
   // The estimate of the default job, and how it follows the particle count.
   const estimateNumber = (key) => page.textContent(`.estimate [data-estimate="${key}"] dd`);
   await page.waitForSelector('.estimate[data-state="accepted"]');
   const spheres = (count) => (count * defaults.particle.spheres_per_edge ** 3).toLocaleString('en');
-  check(await estimateNumber('element-spheres') === spheres(400), `the estimate shows ${spheres(400)} element spheres`);
+  check(await estimateNumber('element-spheres') === spheres(600), `the estimate shows ${spheres(600)} element spheres`);
   check(/\d/.test(await estimateNumber('memory')) && /about \d/.test(await estimateNumber('wall-time')),
     `the estimate shows the memory (${await estimateNumber('memory')}) and wall time (${await estimateNumber('wall-time')})`);
   check((await page.textContent('.estimate-verdict')).includes('Within this server’s limits'), 'the default job is within the limits');
@@ -178,8 +178,8 @@ async function main() {
   await page.locator('.form-panel').screenshot({ path: path.join(outputDir, 'estimate-refused-1280.png') });
   await page.click('button:text("Reset to defaults")');
   await page.waitForFunction((text) => document.querySelector('.estimate [data-estimate="element-spheres"] dd')?.textContent === text
-    && document.querySelector('.estimate').dataset.state === 'accepted', spheres(400));
-  check(await page.inputValue('[name="particle.count"]') === '400', 'Reset to defaults puts the default job back, and its estimate');
+    && document.querySelector('.estimate').dataset.state === 'accepted', spheres(600));
+  check(await page.inputValue('[name="particle.count"]') === '600', 'Reset to defaults puts the default job back, and its estimate');
 
   // A bad value: the server's own message appears next to that field.
   await page.fill('[name="particle.count"]', '0');

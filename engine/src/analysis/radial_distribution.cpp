@@ -11,7 +11,7 @@
 namespace cubepack::analysis {
 
 RadialDistribution radialDistribution(const Snapshot& snapshot, const SamplingRegion& region, double a,
-                                      const RdfSettings& settings, int threads) {
+                                      const RdfSettings& settings, int threads, double bed_margin) {
   RadialDistribution result;
   const ContainerFrame frame = containerFrame(snapshot);
   double r_max = settings.r_max * a;
@@ -29,7 +29,7 @@ RadialDistribution radialDistribution(const Snapshot& snapshot, const SamplingRe
   if (region.empty() || !(r_max > 0)) return result;
 
   const int n = snapshot.bodyCount();
-  const SamplingRegion inner = region.shrunk(r_max);
+  const SamplingRegion inner = region.shrunk(std::max(0.0, r_max - bed_margin));
   std::vector<char> reference(n, 0);
   std::vector<int> references;
   for (int b = 0; b < n; ++b) {
@@ -111,8 +111,9 @@ RadialDistribution radialDistribution(const Snapshot& snapshot, const SamplingRe
       weights[k] += my_weights[k];
     }
   }
-  // Given a reference, the other region_bodies - 1 centres are (for an ideal gas) uniform in the region, and a
-  // shell about a reference lies wholly inside it: expected count = (N - 1)/V x shell volume.
+  // Given a reference, the other centres are (for an ideal gas) uniform at the region's number density, and a
+  // shell about a reference lies wholly inside the region or the bed about it: expected count = (N - 1)/V x
+  // shell volume.
   result.number_density = (result.region_bodies - 1) / region.volume();
   for (int k = 0; k < bins; ++k) {
     const double shell = 4.0 / 3.0 * kPi * (std::pow((k + 1) * dr, 3) - std::pow(k * dr, 3));
