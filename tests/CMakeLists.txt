@@ -42,10 +42,6 @@ if(CUBEPACK_SANITIZE)
   set_directory_properties(PROPERTIES COMPILE_OPTIONS "${CUBEPACK_TEST_DIRECTORY_OPTIONS}")
 endif()
 
-# The tests' own code is not where the time goes (the layers they call are built at the build type's level), and
-# each file instantiates much of GoogleTest and nlohmann-json: they compile at -O1, most of their build time.
-set(CUBEPACK_TEST_COMPILE_OPTIONS -O1)
-
 # The headers every test parses, precompiled once per build tree: Eigen, GoogleTest, nlohmann-json and the standard
 # library for all, cpp-httplib too for the tests that link it. Each precompiled header belongs to an object library
 # with the usage requirements of the tests that reuse it (GCC takes a precompiled header only if the flags match;
@@ -62,9 +58,6 @@ add_library(cubepack_test_headers_http OBJECT ${CMAKE_CURRENT_BINARY_DIR}/precom
 target_link_libraries(cubepack_test_headers_http PRIVATE cubepack_engine nlohmann_json::nlohmann_json GTest::gtest
   PkgConfig::HTTPLIB)
 target_precompile_headers(cubepack_test_headers_http PRIVATE ${CUBEPACK_TEST_HEADERS} <httplib.h>)
-foreach(headers cubepack_test_headers cubepack_test_headers_http)
-  target_compile_options(${headers} PRIVATE ${CUBEPACK_TEST_COMPILE_OPTIONS})
-endforeach()
 
 file(GLOB CUBEPACK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${CUBEPACK_TEST_SOURCES})
@@ -80,7 +73,6 @@ foreach(source ${CUBEPACK_TEST_SOURCES})
   endforeach()
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE ${CUBEPACK_TEST_LINK_${layer}} GTest::gtest GTest::gtest_main)
-  target_compile_options(${name} PRIVATE ${CUBEPACK_TEST_COMPILE_OPTIONS})
   if("PkgConfig::HTTPLIB" IN_LIST CUBEPACK_TEST_LINK_${layer})
     target_precompile_headers(${name} REUSE_FROM cubepack_test_headers_http)
   else()
