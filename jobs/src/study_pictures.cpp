@@ -104,7 +104,7 @@ std::vector<std::string> writeStudyPictures(const std::filesystem::path& folder,
     if (std::string(st.quantity) == "p4") {
       // The random baseline: as many random cubes show at most this P4.
       render::ChartSeries baseline;
-      baseline.label = "random baseline (" + fixed(kP4RandomBand, "%.1f") + " sd)";
+      baseline.label = "random baseline (the pour's P4 + " + fixed(kP4RandomBand, "%.1f") + " sd)";
       baseline.line = false;
       render::seriesColour(7, baseline.rgb);
       for (const MemberRow& r : rows) {
