@@ -1,7 +1,5 @@
 #include "cubepack/analysis/packing_analysis.hpp"
 
-#include <algorithm>
-
 #include "cubepack/analysis/body_geometry.hpp"
 #include "cubepack/analysis/container_frame.hpp"
 
@@ -17,12 +15,9 @@ PackingAnalysis analyzePacking(const Snapshot& snapshot, const AnalysisSettings&
   result.density = packingDensity(snapshot, result.region, settings.density, threads);
   result.whole_bed_density = wholeBedDensity(snapshot, result.bed.height);
   result.coordination = coordination(snapshot, result.region);
-  const ContainerFrame frame = containerFrame(snapshot);
-  // The bed reaches beyond the region by the region's insets (a periodic cell has no side faces).
-  double margin = std::min(settings.region.floor_inset, settings.region.top_inset);
-  if (!frame.periodic()) margin = std::min(margin, settings.region.side_inset);
-  result.rdf = radialDistribution(snapshot, result.region, a, settings.rdf, threads, std::max(0.0, margin) * a);
+  result.rdf = radialDistribution(snapshot, result.region, a, settings.rdf, threads);
 
+  const ContainerFrame frame = containerFrame(snapshot);
   std::vector<int> all, inside;
   for (int b = 0; b < snapshot.bodyCount(); ++b) {
     all.push_back(b);

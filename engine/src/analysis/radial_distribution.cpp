@@ -11,7 +11,7 @@
 namespace cubepack::analysis {
 
 RadialDistribution radialDistribution(const Snapshot& snapshot, const SamplingRegion& region, double a,
-                                      const RdfSettings& settings, int threads, double bed_margin) {
+                                      const RdfSettings& settings, int threads) {
   RadialDistribution result;
   const ContainerFrame frame = containerFrame(snapshot);
   double r_max = settings.r_max * a;
@@ -29,7 +29,7 @@ RadialDistribution radialDistribution(const Snapshot& snapshot, const SamplingRe
   if (region.empty() || !(r_max > 0)) return result;
 
   const int n = snapshot.bodyCount();
-  const SamplingRegion inner = region.shrunk(std::max(0.0, r_max - bed_margin));
+  const SamplingRegion inner = region.shrunk(std::max(0.0, r_max - region.bed_margin));
   std::vector<char> reference(n, 0);
   std::vector<int> references;
   for (int b = 0; b < n; ++b) {

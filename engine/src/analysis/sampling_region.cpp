@@ -32,6 +32,7 @@ SamplingRegion SamplingRegion::shrunk(double d) const {
   SamplingRegion r = *this;
   r.lo.z() += d;
   r.hi.z() -= d;
+  r.bed_margin += d;
   if (shape == Shape::Cylinder) {
     r.radius = std::max(0.0, radius - d);
     r.lo.head<2>() = Eigen::Vector2d(centre_x - r.radius, centre_y - r.radius);
@@ -66,11 +67,19 @@ SamplingRegion samplingRegion(const Snapshot& snapshot, double bed_height, doubl
   const ContainerFrame frame = containerFrame(snapshot);
   const double z_lo = frame.floor + settings.floor_inset * a;
   const double z_hi = frame.floor + bed_height - settings.top_inset * a;
-  if (frame.cylinder())
-    return cylinderRegion(frame.centre_x, frame.centre_y, std::max(0.0, frame.radius - settings.side_inset * a), z_lo, z_hi);
-  const double inset = frame.periodic() ? 0.0 : settings.side_inset * a;
-  SamplingRegion r = boxRegion(frame.sectionLo() + Vec3(inset, inset, z_lo), frame.sectionHi() + Vec3(-inset, -inset, z_hi));
-  r.periodic = frame.periodic();
+  // A periodic cell has no side faces: only the floor and the top bound its bed.
+  const double margin = std::max(0.0, a * (frame.periodic() ? std::min(settings.floor_inset, settings.top_inset)
+                                                            : std::min({settings.floor_inset, settings.top_inset,
+                                                                        settings.side_inset})));
+  SamplingRegion r;
+  if (frame.cylinder()) {
+    r = cylinderRegion(frame.centre_x, frame.centre_y, std::max(0.0, frame.radius - settings.side_inset * a), z_lo, z_hi);
+  } else {
+    const double inset = frame.periodic() ? 0.0 : settings.side_inset * a;
+    r = boxRegion(frame.sectionLo() + Vec3(inset, inset, z_lo), frame.sectionHi() + Vec3(-inset, -inset, z_hi));
+    r.periodic = frame.periodic();
+  }
+  r.bed_margin = margin;
   return r;
 }
 

@@ -21,18 +21,17 @@ struct RadialDistribution {
   std::vector<long> counts;     ///< reference-neighbour pairs in each shell (-)
   double bin_width = 0;         ///< (m)
   int region_bodies = 0;        ///< centres in the region (-)
-  int reference_bodies = 0;     ///< centres in the region shrunk by r_max - bed_margin: the references (-)
+  int reference_bodies = 0;     ///< centres in the region shrunk by r_max - its bed_margin: the references (-)
   double number_density = 0;    ///< (region_bodies - 1) / region volume (1/m^3)
 };
 
 /// Neighbours are all other centres (periodic images included). References are the centres at least
-/// r_max - bed_margin inside the region, where bed_margin (m) is how far the bed reaches beyond the region on
-/// every face (the region's insets from the floor, the walls and the bed's top): every shell about a reference
-/// then lies in the bed, whether or not in the region. Without it a region a few a tall, as a bed of ten
+/// r_max - region.bed_margin inside the region, bed_margin being how far the bed reaches beyond the region on
+/// every face (samplingRegion sets it to the region's insets; 0 for a region made by hand): every shell about a
+/// reference then lies in the bed, whether or not in the region. Without it a region a few a tall, as a bed of ten
 /// layers has, would hold no reference. g = counts / (references x number density of the region x shell
 /// volume), which for uniformly placed centres has expectation 1 in every shell.
 [[nodiscard]] RadialDistribution radialDistribution(const Snapshot& snapshot, const SamplingRegion& region, double a,
-                                                    const RdfSettings& settings = {}, int threads = 0,
-                                                    double bed_margin = 0);
+                                                    const RdfSettings& settings = {}, int threads = 0);
 
 }  // namespace cubepack::analysis

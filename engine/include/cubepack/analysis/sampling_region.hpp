@@ -20,6 +20,7 @@ struct SamplingRegion {
   double centre_y = 0;     ///< (m)
   double radius = 0;       ///< cylinder radius (m)
   bool periodic = false;   ///< the box spans the periodic cell in x and y: points are wrapped into it
+  double bed_margin = 0;   ///< how far the bed reaches beyond the region on every face (its smallest inset) (m)
 
   bool empty() const;
   double volume() const;   ///< (m^3); 0 when empty
