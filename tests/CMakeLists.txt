@@ -51,13 +51,14 @@ set(CUBEPACK_TEST_HEADERS <Eigen/Core> <Eigen/Geometry> <gtest/gtest.h> <nlohman
   <algorithm> <chrono> <cmath> <filesystem> <fstream> <functional> <map> <optional> <set> <sstream> <string>
   <thread> <vector>)
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/precompiled_headers.cpp CONTENT "")
-add_library(cubepack_test_headers OBJECT ${CMAKE_CURRENT_BINARY_DIR}/precompiled_headers.cpp)
-target_link_libraries(cubepack_test_headers PRIVATE cubepack_engine nlohmann_json::nlohmann_json GTest::gtest)
-target_precompile_headers(cubepack_test_headers PRIVATE ${CUBEPACK_TEST_HEADERS})
-add_library(cubepack_test_headers_http OBJECT ${CMAKE_CURRENT_BINARY_DIR}/precompiled_headers.cpp)
-target_link_libraries(cubepack_test_headers_http PRIVATE cubepack_engine nlohmann_json::nlohmann_json GTest::gtest
-  PkgConfig::HTTPLIB)
-target_precompile_headers(cubepack_test_headers_http PRIVATE ${CUBEPACK_TEST_HEADERS} <httplib.h>)
+function(cubepack_test_headers target)  # further arguments: what it links and includes beyond the common set
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "LINK;HEADERS")
+  add_library(${target} OBJECT ${CMAKE_CURRENT_BINARY_DIR}/precompiled_headers.cpp)
+  target_link_libraries(${target} PRIVATE cubepack_engine nlohmann_json::nlohmann_json GTest::gtest ${arg_LINK})
+  target_precompile_headers(${target} PRIVATE ${CUBEPACK_TEST_HEADERS} ${arg_HEADERS})
+endfunction()
+cubepack_test_headers(cubepack_test_headers)
+cubepack_test_headers(cubepack_test_headers_http LINK PkgConfig::HTTPLIB HEADERS <httplib.h>)
 
 file(GLOB CUBEPACK_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(source ${CUBEPACK_TEST_SOURCES})

@@ -102,7 +102,7 @@ std::vector<std::string> writeStudyPictures(const std::filesystem::path& folder,
     }
     std::vector<render::ChartSeries> series{members};
     if (std::string(st.quantity) == "p4") {
-      // The random baseline: as many random cubes show at most this P4.
+      // The random baseline: the pour's own P4 plus what as many random cubes may show (p4_random).
       render::ChartSeries baseline;
       baseline.label = "random baseline (the pour's P4 + " + fixed(kP4RandomBand, "%.1f") + " sd)";
       baseline.line = false;
