@@ -12,6 +12,13 @@ option(CUBEPACK_NATIVE "Optimise for this machine's processor (-march=native)" O
 option(CUBEPACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CUBEPACK_BUILD_TESTS "Build the tests" ON)
 option(CUBEPACK_BUILD_BENCH "Build the benchmark drivers" ON)
+# A library's sources are compiled in batches of eight, each batch as one file: the headers they share (Eigen,
+# nlohmann-json, HDF5, VTK) are parsed and their templates compiled once a batch instead of once a file, which
+# makes a full build several times faster (the sanitizer build most). Names private to one source file must then
+# differ between the files of a library. The engine rounds the same either way (engine/CMakeLists.txt: no FMA contraction).
+option(CUBEPACK_UNITY_BUILD "Compile each library's sources in batches" ON)
+set(CMAKE_UNITY_BUILD ${CUBEPACK_UNITY_BUILD})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 
 add_compile_options(-Wall -Wextra)
 if(CUBEPACK_NATIVE AND NOT CUBEPACK_SANITIZE)

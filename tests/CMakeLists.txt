@@ -1,5 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# Each test is one source file: nothing to batch (the top CMakeLists.txt batches the libraries' sources).
+set(CMAKE_UNITY_BUILD OFF)
 
 # Every tests/test_*.cpp is one test executable, its cases registered with CTest one by one. Each links only
 # the layer it tests, with what that layer stands on: an engine test builds without VTK, HDF5 or SQLite.
@@ -40,6 +42,14 @@ if(CUBEPACK_SANITIZE)
   list(TRANSFORM CUBEPACK_TEST_DIRECTORY_OPTIONS REPLACE "^-fsanitize=address,undefined$" "-fsanitize=address")
   list(REMOVE_ITEM CUBEPACK_TEST_DIRECTORY_OPTIONS -fno-sanitize-recover=undefined)
   set_directory_properties(PROPERTIES COMPILE_OPTIONS "${CUBEPACK_TEST_DIRECTORY_OPTIONS}")
+endif()
+
+# In the Release build the tests' own code is compiled at -O1: it mostly calls the libraries (at -O3), and -O1
+# compiles a test file in about two thirds of the time. Without FMA contraction, as the engine
+# (engine/CMakeLists.txt): the reference laws and set-ups the tests compute themselves then round the same at any
+# level of optimisation and on any processor, as the pinned results need.
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O1 -ffp-contract=off)
 endif()
 
 # The headers every test parses, precompiled once per build tree: Eigen, GoogleTest, nlohmann-json and the standard

@@ -69,8 +69,11 @@ TEST(WallOrder, RandomOrientationsAreAlignedAsOftenAsChanceSays) {
     const double sd = std::sqrt(expected * (1 - expected) / cubes);
     EXPECT_NEAR(aligned / cubes, expected, 4 * sd);
     // Random orientations show little cubic order in a layer (P4 of n random cubes is of order 2.3 sqrt(4/(21n))).
-    for (const auto& layer : *layers)
-      if (layer.cubes >= 100) EXPECT_LT(layer.p4, 5 * std::sqrt(4.0 / (21.0 * layer.cubes)));
+    for (const auto& layer : *layers) {
+      if (layer.cubes >= 100) {
+        EXPECT_LT(layer.p4, 5 * std::sqrt(4.0 / (21.0 * layer.cubes)));
+      }
+    }
   }
 }
 

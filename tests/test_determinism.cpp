@@ -33,9 +33,12 @@ constexpr long kSteps = 3000;
 // change that deliberately alters the floating-point order of the step, and say so in its commit message.
 // Plain x86-64: the hash of the step as first pinned, never changed since. AVX and FMA: re-pinned when the
 // engine stopped letting the compiler fuse multiplies and adds (-ffp-contract=off), which it had done in
-// different places in different copies of the same code.
+// different places in different copies of the same code, and again when this test's own code (the bed it
+// sets up) was compiled so too: until then the hash depended on where the compiler fused in this file, and
+// changed with its optimisation level. It still differs from plain x86-64's: Eigen's vector code uses fused
+// multiply-adds of its own where the target has them.
 #if defined(__FMA__)
-constexpr std::uint64_t kPinnedHash = 0x65b99af583e78a1full;
+constexpr std::uint64_t kPinnedHash = 0x3412cc120a1b1ae1ull;
 #else
 constexpr std::uint64_t kPinnedHash = 0x6cb94d34a157a77bull;
 #endif

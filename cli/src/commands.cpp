@@ -132,7 +132,7 @@ int analyzeCommand(const std::filesystem::path& result, std::ostream& out, std::
 
 namespace {
 
-std::string duration(double s) {
+std::string roughDuration(double s) {
   char text[32];
   if (s < 120) std::snprintf(text, sizeof text, "%.0f s", s);
   else if (s < 7200) std::snprintf(text, sizeof text, "%.0f min", s / 60);
@@ -158,7 +158,7 @@ void printEstimate(const PackingJobConfig& job, std::ostream& err) {
                 "time step %.3g s, %.3g s simulated at least (%.3g steps, %.3g sphere-steps): about %s on one "
                 "core at %.3g sphere-steps/s (measured now on a small falling bed, so a lower bound)\n",
                 c.bodies, c.element_spheres, c.surface_spheres, c.memory_bytes / 1e9, c.time_step, c.simulated_time,
-                c.steps, c.sphere_steps, rate > 0 ? duration(c.sphere_steps / rate).c_str() : "?", rate);
+                c.steps, c.sphere_steps, rate > 0 ? roughDuration(c.sphere_steps / rate).c_str() : "?", rate);
   err << text;
 }
 

@@ -1,23 +1,13 @@
 #include "cubepack/cli/packing_progress.hpp"
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
+#include "clock_text.hpp"
+
 namespace cubepack {
-
-namespace {
-
-std::string duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  char text[32];
-  const long s = std::lround(seconds);
-  if (s >= 3600) std::snprintf(text, sizeof text, "%ldh%02ldm", s / 3600, (s / 60) % 60);
-  else if (s >= 60) std::snprintf(text, sizeof text, "%ldm%02lds", s / 60, s % 60);
-  else std::snprintf(text, sizeof text, "%lds", s);
-  return text;
-}
-
-}  // namespace
 
 void PackingProgress::update(const ProgressRecord& r, double vibration_start, double vibration_end) {
   if (style_ == ProgressMeter::Style::Silent) return;
@@ -31,14 +21,14 @@ void PackingProgress::update(const ProgressRecord& r, double vibration_start, do
   if (r.phase == Phase::Vibrate && vibration_end > vibration_start) {
     fraction = (r.time - vibration_start) / (vibration_end - vibration_start);
     const double spent = std::chrono::duration<double>(now - vibration_wall_start_).count();
-    if (fraction > 0.01) eta = duration(spent * (1 - fraction) / fraction) + " + relax";
+    if (fraction > 0.01) eta = clockText(spent * (1 - fraction) / fraction) + " + relax";
   }
   char line[256];
   std::snprintf(line, sizeof line, "[%-7s] t = %.4f s  density %.4f  CN %.2f  KE %.2e J%s%s  elapsed %s",
                 phaseName(r.phase), r.time, r.density, r.mean_cn, r.kinetic_energy,
                 fraction >= 0 ? ("  vibration " + std::to_string(int(100 * fraction)) + " %").c_str() : "",
                 r.phase == Phase::Vibrate ? ("  ETA " + eta).c_str() : "",
-                duration(std::chrono::duration<double>(now - start_).count()).c_str());
+                clockText(std::chrono::duration<double>(now - start_).count()).c_str());
   if (style_ == ProgressMeter::Style::Terminal) {
     if (phase_changed || now - last_print_ > std::chrono::milliseconds(200)) {
       std::fprintf(out_, "\r\033[K%s", line);

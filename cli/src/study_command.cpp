@@ -8,19 +8,11 @@
 #include "cubepack/cli/slurm_study.hpp"
 #include "cubepack/jobs/exit_code.hpp"
 #include "cubepack/jobs/study_runner.hpp"
+#include "clock_text.hpp"
 
 namespace cubepack {
 
 namespace {
-
-std::string duration(double s) {
-  if (!(s >= 0)) return "?";
-  char text[32];
-  const long t = std::lround(s);
-  if (t >= 3600) std::snprintf(text, sizeof text, "%ldh%02ldm", t / 3600, (t / 60) % 60);
-  else std::snprintf(text, sizeof text, "%ldm%02lds", t / 60, t % 60);
-  return text;
-}
 
 std::string fixed(double v, const char* format = "%.4f") {
   if (!std::isfinite(v)) return "-";
@@ -54,21 +46,23 @@ int studyCommand(const StudyCommandOptions& options, std::ostream& out, std::ost
   run.parallel = options.parallel;
   run.threads = options.threads;
   bool line_open = false;
-  int last_done = -1;
+  int last_done = -1, last_pours_done = -1;
   run.on_progress = [&](const StudyProgress& p) {
     if (options.progress == ProgressMeter::Style::Silent || !progress_out) return;
     char line[256];
-    std::snprintf(line, sizeof line, "study %s: %d/%d done, %d running, %d queued%s | pours %d/%d | %s elapsed%s%s",
+    std::snprintf(line, sizeof line, "study %s: %d/%d done, %d running, %d queued%s | pours %d/%d%s | %s elapsed%s%s",
                   study.config.name.c_str(), p.done, p.members, p.running, p.queued,
                   p.failed > 0 ? (", " + std::to_string(p.failed) + " failed").c_str() : "", p.pours_done, p.pours,
-                  duration(p.elapsed).c_str(), p.eta >= 0 ? ", ~" : "", p.eta >= 0 ? (duration(p.eta) + " left").c_str() : "");
+                  p.pours_running > 0 ? (", " + std::to_string(p.pours_running) + " pouring").c_str() : "",
+                  clockText(p.elapsed).c_str(), p.eta >= 0 ? ", ~" : "", p.eta >= 0 ? (clockText(p.eta) + " left").c_str() : "");
     if (options.progress == ProgressMeter::Style::Terminal) {
       std::fprintf(progress_out, "\r\033[K%s", line);
       line_open = true;
-    } else if (p.done + p.failed != last_done) {
-      std::fprintf(progress_out, "%s\n", line);
+    } else if (p.done + p.failed != last_done || p.pours_done != last_pours_done) {
+      std::fprintf(progress_out, "%s\n", line);  // a log: a line when a member or a pour ends
     }
     last_done = p.done + p.failed;
+    last_pours_done = p.pours_done;
     std::fflush(progress_out);
   };
   try {

@@ -11,7 +11,7 @@ namespace cubepack {
 
 namespace {
 
-constexpr const char* kFormat = "cubepack-checkpoint-1";
+constexpr const char* kCheckpointFormat = "cubepack-checkpoint-1";
 
 }  // namespace
 
@@ -130,7 +130,7 @@ void writeCheckpoint(const std::filesystem::path& path, const Checkpoint& checkp
   try {
     // Built in memory, written aside, synced and renamed: a kill or a full disk mid-write leaves the previous one.
     h5::writeFileAtomically(path, [&](H5::H5File& file) {
-      h5::writeAttribute(file, "format", std::string(kFormat));
+      h5::writeAttribute(file, "format", std::string(kCheckpointFormat));
       h5::writeAttribute(file, "version", std::string(CUBEPACK_VERSION));
       h5::writeCheckpointGroup(file, checkpoint);
     });
@@ -146,8 +146,8 @@ Checkpoint readCheckpoint(const std::filesystem::path& path) {
   if (!H5::H5File::isHdf5(path.string())) throw std::runtime_error(what + ": not an HDF5 file (or corrupt)");
   try {
     const H5::H5File file(path.string(), H5F_ACC_RDONLY);
-    if (!h5::hasAttribute(file, "format") || h5::readStringAttribute(file, "format") != kFormat)
-      throw std::runtime_error(std::string("not a checkpoint (no format attribute \"") + kFormat + "\")");
+    if (!h5::hasAttribute(file, "format") || h5::readStringAttribute(file, "format") != kCheckpointFormat)
+      throw std::runtime_error(std::string("not a checkpoint (no format attribute \"") + kCheckpointFormat + "\")");
     return h5::readCheckpointGroup(file);
   } catch (...) {
     h5::rethrow(what);

@@ -10,7 +10,7 @@ namespace {
 
 using namespace h5;
 
-constexpr const char* kFormat = "cubepack-result-1";
+constexpr const char* kResultFormat = "cubepack-result-1";
 
 const char* containerTypeName(ContainerSpec::Type type) {
   switch (type) {
@@ -336,7 +336,7 @@ void writeResultFile(const std::filesystem::path& path, const ResultFile& result
     // Built in memory, written aside and renamed: a full disk leaves no torn file and never reaches HDF5.
     writeFileAtomically(path, [&](H5::H5File& file) {
       const Snapshot& s = result.snapshot;
-      writeAttribute(file, "format", std::string(kFormat));
+      writeAttribute(file, "format", std::string(kResultFormat));
       writeAttribute(file, "version", std::string(CUBEPACK_VERSION));
       writeAttribute(file, "job", result.job_json);
       writeAttribute(file, "shape_count", static_cast<int>(s.shapes.size()));
@@ -361,8 +361,8 @@ ResultFile readResultFile(const std::filesystem::path& path) {
   if (!H5::H5File::isHdf5(path.string())) throw std::runtime_error(what + ": not an HDF5 file (or corrupt)");
   try {
     const H5::H5File file(path.string(), H5F_ACC_RDONLY);
-    if (!hasAttribute(file, "format") || readStringAttribute(file, "format") != kFormat)
-      throw std::runtime_error(std::string("not a result file (no format attribute \"") + kFormat + "\")");
+    if (!hasAttribute(file, "format") || readStringAttribute(file, "format") != kResultFormat)
+      throw std::runtime_error(std::string("not a result file (no format attribute \"") + kResultFormat + "\")");
     ResultFile result;
     result.job_json = readStringAttribute(file, "job");
     result.version = readStringAttribute(file, "version");

@@ -8,13 +8,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "write_error.hpp"
+
 namespace cubepack {
 
 namespace {
-
-std::runtime_error writeError(const std::filesystem::path& path) {
-  return std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
-}
 
 Phase phaseFromName(const std::string& name) {
   for (Phase p : {Phase::Pour, Phase::Vibrate, Phase::Relax, Phase::Done}) {

@@ -5,14 +5,9 @@
 #include <stdexcept>
 
 #include "cubepack/simulation.hpp"
+#include "write_error.hpp"
 
 namespace cubepack {
-
-namespace {
-std::runtime_error writeError(const std::filesystem::path& path) {
-  return std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno));
-}
-}  // namespace
 
 TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path) : path_(path) {
   file_ = std::fopen(path.c_str(), "w");

@@ -7,7 +7,7 @@ namespace cubepack {
 
 namespace {
 
-std::string number(double v) {
+std::string shortNumber(double v) {
   char text[32];
   std::snprintf(text, sizeof text, "%.3g", v);
   return text;
@@ -63,24 +63,24 @@ JobAssessment assessJob(const PackingJobConfig& config, const SubmissionLimits& 
   out.checks.push_back(weigh("element_spheres", "--max-element-spheres", spheres,
                              static_cast<double>(limits.max_element_spheres),
                              box ? "particle.spheres_per_edge" : "particle.count", [&] {
-                               return number(spheres) + " element spheres (" + std::to_string(p.count) +
+                               return shortNumber(spheres) + " element spheres (" + std::to_string(p.count) +
                                       " particles) are more than this server's limit of " +
-                                      number(static_cast<double>(limits.max_element_spheres)) +
+                                      shortNumber(static_cast<double>(limits.max_element_spheres)) +
                                       " (--max-element-spheres)";
                              }));
   if (out.checks[0].refusal || out.checks[2].refusal) return out;
   const JobCost cost = estimateCost(config);
   out.cost = cost;
   out.checks.push_back(weigh("memory_bytes", "--max-memory", cost.memory_bytes, limits.max_memory_bytes, "particle.count", [&] {
-    return "the job needs about " + number(cost.memory_bytes / 1e9) + " GB of memory, more than this server's limit of " +
-           number(limits.max_memory_bytes / 1e9) + " GB (--max-memory)";
+    return "the job needs about " + shortNumber(cost.memory_bytes / 1e9) + " GB of memory, more than this server's limit of " +
+           shortNumber(limits.max_memory_bytes / 1e9) + " GB (--max-memory)";
   }));
   out.checks.push_back(weigh("sphere_steps", "--max-sphere-steps", cost.sphere_steps, limits.max_sphere_steps,
                              "vibration.cycles", [&] {
-                               return "the job costs about " + number(cost.sphere_steps) + " sphere-steps (" +
-                                      number(static_cast<double>(cost.surface_spheres)) + " spheres x " +
-                                      number(cost.steps) + " steps of " + number(cost.time_step) +
-                                      " s), more than this server's limit of " + number(limits.max_sphere_steps) +
+                               return "the job costs about " + shortNumber(cost.sphere_steps) + " sphere-steps (" +
+                                      shortNumber(static_cast<double>(cost.surface_spheres)) + " spheres x " +
+                                      shortNumber(cost.steps) + " steps of " + shortNumber(cost.time_step) +
+                                      " s), more than this server's limit of " + shortNumber(limits.max_sphere_steps) +
                                       " (--max-sphere-steps)";
                              }));
   return out;

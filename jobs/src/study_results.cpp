@@ -1,6 +1,7 @@
 #include "cubepack/jobs/study_results.hpp"
 
 #include "cubepack/jobs/atomic_file.hpp"
+#include "cubepack/jobs/json_number.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,7 +26,8 @@ enum Quantity {
   kSideAligned, kFloorAligned, kTimeStep, kSimulatedTime, kWallTime, kQuantityCount
 };
 
-std::string number(double v) {
+/// A number in a CSV field: ten significant digits, empty when not finite.
+std::string csvNumber(double v) {
   if (!std::isfinite(v)) return "";
   char text[40];
   std::snprintf(text, sizeof text, "%.10g", v);
@@ -39,8 +41,6 @@ std::string field(const std::string& text) {
   for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
 }
-
-nlohmann::ordered_json jsonNumber(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }
 
 }  // namespace
 
@@ -203,7 +203,7 @@ StudySummary summarizeStudy(const StudyParse& study, const std::vector<MemberRow
     rcp.count = best->count[kFinal];
     rcp.point = best->point;
     rcp.rule = "highest mean final density (true cube, sampling region) among the points whose mean P4 stays within "
-               "the random baseline (the P4 of their pours plus " + number(kP4RandomBand) +
+               "the random baseline (the P4 of their pours plus " + csvNumber(kP4RandomBand) +
                " sd of the P4 of as many random cubes)";
     out.rcp = rcp;
   } else {
@@ -223,7 +223,7 @@ void writeMembersCsv(const std::filesystem::path& path, const StudyConfig& study
     text += std::to_string(r.index) + "," + field(r.name);
     for (const auto& v : r.values) (text += ',') += field(v);
     (text += ',') += std::to_string(r.seed) + "," + field(r.pour) + "," + memberStatusName(r.status);
-    for (const double q : r.quantities) (text += ',') += number(q);
+    for (const double q : r.quantities) (text += ',') += csvNumber(q);
     (text += ',') += field(r.error) + "\n";
   }
   writeTextAtomically(path, text);
@@ -240,7 +240,7 @@ void writeSummaryCsv(const std::filesystem::path& path, const StudyConfig& study
     for (const auto& v : p.values) (text += ',') += field(studyValueText(v));
     (text += ',') += std::to_string(p.members);
     for (int k = 0; k < kQuantityCount; ++k)
-      (text += ',') += number(p.mean[k]) + "," + number(p.sd[k]) + "," + std::to_string(p.count[k]);
+      (text += ',') += csvNumber(p.mean[k]) + "," + csvNumber(p.sd[k]) + "," + std::to_string(p.count[k]);
     text += "\n";
   }
   writeTextAtomically(path, text);
@@ -254,12 +254,12 @@ nlohmann::ordered_json summaryJson(const StudyConfig& study, const StudySummary&
     for (std::size_t k = 0; k < study.axes.size(); ++k) values[study.axes[k].field] = oj::parse(p.values[k].dump());
     oj quantities = oj::object();
     for (int k = 0; k < kQuantityCount; ++k)
-      quantities[memberQuantityNames()[k]] = {{"mean", jsonNumber(p.mean[k])}, {"sd", jsonNumber(p.sd[k])}, {"n", p.count[k]}};
+      quantities[memberQuantityNames()[k]] = {{"mean", jsonNumber<oj>(p.mean[k])}, {"sd", jsonNumber<oj>(p.sd[k])}, {"n", p.count[k]}};
     points.push_back({{"point", p.point}, {"values", values}, {"members", p.members}, {"quantities", quantities}});
   }
   auto estimate = [&](const std::optional<PackingEstimate>& e, const std::string& missing) -> oj {
     if (!e) return {{"value", nullptr}, {"why_none", missing}};
-    oj j = {{"value", e->value}, {"sd", jsonNumber(e->sd)}, {"n", e->count}, {"rule", e->rule}};
+    oj j = {{"value", e->value}, {"sd", jsonNumber<oj>(e->sd)}, {"n", e->count}, {"rule", e->rule}};
     if (e->point >= 0) {
       j["point"] = e->point;
       for (const StudyPoint& p : summary.points)

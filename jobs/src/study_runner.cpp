@@ -141,7 +141,10 @@ StudyRunOutcome runStudy(const StudyParse& study, const StudyRunOptions& options
       p.queued += t.row.status == MemberStatus::Queued;
     }
     p.pours = static_cast<int>(pours.size());
-    for (const Pour& q : pours) p.pours_done += q.state == Pour::State::Done;
+    for (const Pour& q : pours) {
+      p.pours_done += q.state == Pour::State::Done;
+      p.pours_running += q.state == Pour::State::Running;
+    }
     p.elapsed = seconds(Clock::now() - started);
     if (finished_here > 0) p.eta = finished_wall / finished_here * (p.queued + p.running / 2.0) / parallel;
     return p;

@@ -2,48 +2,47 @@
 
 #include <cmath>
 
+#include "cubepack/jobs/json_number.hpp"
+
 namespace cubepack {
 
 namespace {
 
 using nlohmann::json;
 
-/// JSON has no NaN or infinity: a non-finite number is written as null.
-json number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
-
 json numbers(const std::vector<double>& xs) {
   json out = json::array();
-  for (double x : xs) out.push_back(number(x));
+  for (double x : xs) out.push_back(jsonNumber(x));
   return out;
 }
 
 json density(const analysis::PackingAnalysis& a) {
-  return {{"solid", number(a.density.solid)},
-          {"solid_error", number(a.density.solid_error)},
-          {"hull", number(a.density.hull)},
-          {"hull_error", number(a.density.hull_error)},
-          {"sphere_union", number(a.density.sphere_union)},
-          {"sphere_union_error", number(a.density.sphere_union_error)},
-          {"whole_bed", number(a.whole_bed_density)},
+  return {{"solid", jsonNumber(a.density.solid)},
+          {"solid_error", jsonNumber(a.density.solid_error)},
+          {"hull", jsonNumber(a.density.hull)},
+          {"hull_error", jsonNumber(a.density.hull_error)},
+          {"sphere_union", jsonNumber(a.density.sphere_union)},
+          {"sphere_union_error", jsonNumber(a.density.sphere_union_error)},
+          {"whole_bed", jsonNumber(a.whole_bed_density)},
           {"samples", a.density.samples}};
 }
 
 json wallOrderLayers(const std::vector<analysis::WallOrderLayer>& layers) {
   json out = {{"distance", json::array()}, {"cubes", json::array()}, {"p4", json::array()}, {"aligned", json::array()}};
   for (const auto& layer : layers) {
-    out["distance"].push_back(number(layer.distance));
+    out["distance"].push_back(jsonNumber(layer.distance));
     out["cubes"].push_back(layer.cubes);
-    out["p4"].push_back(number(layer.p4));
-    out["aligned"].push_back(number(layer.aligned));
+    out["p4"].push_back(jsonNumber(layer.p4));
+    out["aligned"].push_back(jsonNumber(layer.aligned));
   }
   return out;
 }
 
 json wallOrder(const analysis::WallOrderProfile& w) {
   constexpr double kDegree = 3.14159265358979323846 / 180;
-  return {{"layer_width", number(w.layer_width)},
-          {"alignment_angle_deg", number(w.alignment_angle / kDegree)},
-          {"aligned_random", number(analysis::randomAlignedFraction(w.alignment_angle))},
+  return {{"layer_width", jsonNumber(w.layer_width)},
+          {"alignment_angle_deg", jsonNumber(w.alignment_angle / kDegree)},
+          {"aligned_random", jsonNumber(analysis::randomAlignedFraction(w.alignment_angle))},
           {"side", wallOrderLayers(w.side)},
           {"floor", wallOrderLayers(w.floor)}};
 }
@@ -52,16 +51,16 @@ json wallOrder(const analysis::WallOrderProfile& w) {
 json structure(const analysis::PackingAnalysis& f) {
   const analysis::ContactTypes& t = f.contact_types;
   return {{"coordination",
-           {{"mean_in_region", number(f.coordination.mean_in_region)},
-            {"mean", number(f.coordination.mean)},
+           {{"mean_in_region", jsonNumber(f.coordination.mean_in_region)},
+            {"mean", jsonNumber(f.coordination.mean)},
             {"histogram", f.coordination.histogram},
             {"bodies_touching_walls", f.coordination.bodies_touching_walls}}},
           {"rdf", {{"r", numbers(f.rdf.r)}, {"g", numbers(f.rdf.g)}}},
           {"order",
-           {{"p4", number(f.orientation.p4)},
-            {"s2", number(f.orientation.s2)},
-            {"p4_all", number(f.orientation_all.p4)},
-            {"s2_all", number(f.orientation_all.s2)}}},
+           {{"p4", jsonNumber(f.orientation.p4)},
+            {"s2", jsonNumber(f.orientation.s2)},
+            {"p4_all", jsonNumber(f.orientation_all.p4)},
+            {"s2_all", jsonNumber(f.orientation_all.s2)}}},
           {"contact_types",
            {{"face_face", t.count(analysis::ContactType::FaceFace)},
             {"edge_face", t.count(analysis::ContactType::EdgeFace)},
@@ -69,7 +68,7 @@ json structure(const analysis::PackingAnalysis& f) {
             {"edge_edge", t.count(analysis::ContactType::EdgeEdge)},
             {"other", t.count(analysis::ContactType::Other)}}},
           {"wall_order", wallOrder(f.wall_order)},
-          {"bed_height", number(f.bed.height)}};
+          {"bed_height", jsonNumber(f.bed.height)}};
 }
 
 const json& structureUnits() {
@@ -103,14 +102,14 @@ json summaryJson(const std::string& job_name, const PackingResult& in) {
   summary["job"] = job_name;
   summary["loose_density"] = density(in.loose);
   summary["final_density"] = density(f);
-  summary["density_gain"] = number(f.density.solid - in.loose.density.solid);
-  summary["max_overlap"] = number(in.max_overlap);
-  summary["max_overlap_fraction_of_a"] = number(in.max_overlap_fraction_of_a);
-  summary["wall_time_s"] = number(in.wall_time);
+  summary["density_gain"] = jsonNumber(f.density.solid - in.loose.density.solid);
+  summary["max_overlap"] = jsonNumber(in.max_overlap);
+  summary["max_overlap_fraction_of_a"] = jsonNumber(in.max_overlap_fraction_of_a);
+  summary["wall_time_s"] = jsonNumber(in.wall_time);
   summary["steps"] = in.steps;
-  summary["time_step"] = number(in.time_step);
-  summary["element_sphere_steps_per_s"] = number(in.element_sphere_steps_per_s);
-  summary["body_steps_per_s"] = number(in.body_steps_per_s);
+  summary["time_step"] = jsonNumber(in.time_step);
+  summary["element_sphere_steps_per_s"] = jsonNumber(in.element_sphere_steps_per_s);
+  summary["body_steps_per_s"] = jsonNumber(in.body_steps_per_s);
   summary["settle_timed_out"] = in.settle_timed_out;
   summary["progress_records"] = in.series.size();
   json units = structureUnits();

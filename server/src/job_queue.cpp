@@ -15,9 +15,6 @@ namespace cubepack::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-// The store's copy of a running job's progress is refreshed this often (and on each phase change); the
-// live copy in memory serves the API in between.
-constexpr auto kProgressSaveInterval = std::chrono::seconds(1);
 // How often an idle worker tries to write the store's changes that waited for disk space.
 constexpr auto kStoreRetryInterval = std::chrono::seconds(2);
 // A failure while the data folder has less than this free is taken for a full disk.

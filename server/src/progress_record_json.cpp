@@ -3,28 +3,23 @@
 #include <cmath>
 
 #include "cubepack/io/series_csv.hpp"
+#include "cubepack/jobs/json_number.hpp"
 
 namespace cubepack::server {
-
-namespace {
-
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-}  // namespace
 
 nlohmann::json progressRecordJson(const ProgressRecord& r, long seq) {
   return {{"seq", seq},
           {"step", r.step},
-          {"time", number(r.time)},
+          {"time", jsonNumber(r.time)},
           {"phase", phaseName(r.phase)},
-          {"density", number(r.density)},
-          {"density_error", number(r.density_error)},
-          {"mean_cn", number(r.mean_cn)},
-          {"kinetic_energy", number(r.kinetic_energy)},
-          {"bed_height", number(r.bed_height)},
+          {"density", jsonNumber(r.density)},
+          {"density_error", jsonNumber(r.density_error)},
+          {"mean_cn", jsonNumber(r.mean_cn)},
+          {"kinetic_energy", jsonNumber(r.kinetic_energy)},
+          {"bed_height", jsonNumber(r.bed_height)},
           {"container_displacement",
-           {number(r.container_displacement.x()), number(r.container_displacement.y()),
-            number(r.container_displacement.z())}}};
+           {jsonNumber(r.container_displacement.x()), jsonNumber(r.container_displacement.y()),
+            jsonNumber(r.container_displacement.z())}}};
 }
 
 std::vector<nlohmann::json> seriesRecordsJson(const std::filesystem::path& series_csv) {

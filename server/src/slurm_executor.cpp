@@ -16,8 +16,6 @@ namespace cubepack::server {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-// As the local workers: the store's copy of a job's progress is refreshed this often, and on each phase change.
-constexpr auto kProgressSaveInterval = std::chrono::seconds(1);
 // How often Slurm is asked whether it can be reached while the executor has no jobs.
 constexpr auto kIdleCheckInterval = std::chrono::seconds(10);
 

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "cubepack/jobs/atomic_file.hpp"
+#include "cubepack/jobs/json_number.hpp"
 #include "cubepack/jobs/study_pictures.hpp"
 #include "cubepack/jobs/study_plan.hpp"
 #include "cubepack/jobs/study_runner.hpp"
@@ -51,7 +52,6 @@ MemberStatus memberStatusOf(JobStatus status) {
   return MemberStatus::Failed;
 }
 
-json number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
 json valuesJson(const StudyConfig& config, const std::vector<json>& values) {
   json out = json::object();
@@ -365,7 +365,7 @@ std::vector<JobRecord> StudyService::catchUp(Live& study) {
         json result = json::object();
         const auto& names = memberQuantityNames();
         for (std::size_t q = 0; q < names.size() && q < row.quantities.size(); ++q)
-          result[names[q]] = number(row.quantities[q]);
+          result[names[q]] = jsonNumber(row.quantities[q]);
         record["result"] = result;
       }
       if (isFinished(job.status)) writeTables(study);

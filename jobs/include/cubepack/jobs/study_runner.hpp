@@ -22,7 +22,7 @@ namespace cubepack {
 
 struct StudyProgress {
   int members = 0, done = 0, running = 0, queued = 0, failed = 0;
-  int pours = 0, pours_done = 0;
+  int pours = 0, pours_done = 0, pours_running = 0;
   double elapsed = 0;   ///< wall time of this run (s)
   double eta = -1;      ///< estimated wall time left (s); < 0 while unknown
 };

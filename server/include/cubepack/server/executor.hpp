@@ -3,6 +3,7 @@
 // executor): the queue hands an executor each job as it becomes ready (a study's ready pours or members
 // together), and the executor keeps the job's status, progress and stream in the store and the hub until it
 // ends, then tells the queue.
+#include <chrono>
 #include <functional>
 #include <optional>
 #include <stdexcept>
@@ -12,6 +13,10 @@
 #include "cubepack/server/job_record.hpp"
 
 namespace cubepack::server {
+
+/// The store's copy of a running job's progress is refreshed this often (and on each phase change), by the
+/// queue's own workers and by every executor; the live copy in memory serves the API in between.
+inline constexpr auto kProgressSaveInterval = std::chrono::seconds(1);
 
 /// The executor cannot take jobs now (its cluster cannot be reached); the message says why.
 class ExecutorUnavailable : public std::runtime_error {
