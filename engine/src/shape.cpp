@@ -3,6 +3,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <mutex>
 #include <stdexcept>
 
 namespace cubepack {
@@ -192,12 +194,31 @@ void layoutSpheres(const ShapeSpec& spec, std::vector<Vec3>& centres, std::vecto
 
 MassProperties unionMassProperties(const std::vector<Vec3>& centres, const std::vector<double>& radii,
                                    int resolution) {
+  // The integral costs some 0.1 s for a 64-sphere cube, and a study (or a server) fills the same shape for each
+  // of its jobs: the results for the last few shapes asked for are kept, per process. The integral depends on
+  // the arguments alone, so a kept result is the one it would compute.
+  struct Kept {
+    std::vector<Vec3> centres;
+    std::vector<double> radii;
+    int resolution;
+    MassProperties result;
+  };
+  static std::mutex mutex;
+  static std::deque<Kept> kept;
+  {
+    std::lock_guard lock(mutex);
+    for (const Kept& k : kept)
+      if (k.resolution == resolution && k.radii == radii && k.centres == centres) return k.result;
+  }
   MassProperties fine = fromMoments(unionMoments(centres, radii, resolution));
   const MassProperties coarse = fromMoments(unionMoments(centres, radii, std::max(2, resolution / 2)));
   // The midpoint rule converges at least linearly in the grid spacing, so the change from half the
   // resolution bounds the error of the finer result.
   fine.volume_error = std::abs(fine.volume - coarse.volume);
   fine.inertia_error = (fine.inertia_per_density - coarse.inertia_per_density).cwiseAbs().maxCoeff();
+  std::lock_guard lock(mutex);
+  kept.push_back({centres, radii, resolution, fine});
+  if (kept.size() > 8) kept.pop_front();
   return fine;
 }
 
