@@ -38,7 +38,8 @@ std::vector<std::string> writeStudyPictures(const std::filesystem::path& folder,
   const StudyConfig& config = study.config;
   const int loose = memberQuantity("loose_density"), final_density = memberQuantity("final_density");
 
-  // Density against each numeric axis; one curve per combination of the other axes' values.
+  // Density against each numeric axis; one curve per combination of the other axes' values, or one curve in
+  // all when the axes are zipped (their values then change together, point by point).
   for (std::size_t k = 0; k < config.axes.size(); ++k) {
     bool numeric = true;
     for (const auto& v : config.axes[k].values) numeric = numeric && v.is_number();
@@ -46,7 +47,7 @@ std::vector<std::string> writeStudyPictures(const std::filesystem::path& folder,
     std::map<std::string, std::vector<const StudyPoint*>> curves;
     for (const StudyPoint& p : summary.points) {
       std::string others;
-      for (std::size_t o = 0; o < config.axes.size(); ++o)
+      for (std::size_t o = 0; o < config.axes.size() && !config.zip; ++o)
         if (o != k) others += (others.empty() ? "" : ", ") + axisLabel(config, o) + " " + studyValueText(p.values[o]);
       curves[others].push_back(&p);
     }

@@ -54,6 +54,26 @@ struct Range {
   }
 };
 
+/// The title in lines that fit the chart's width (about 0.6 of the font size a character): broken after ": "
+/// where one comes late enough, else at the last space that fits.
+std::string wrappedTitle(const std::string& title, int width, int font) {
+  const std::size_t fits = static_cast<std::size_t>(std::max(20, static_cast<int>(width / (0.6 * font))));
+  std::string out, rest = title;
+  while (rest.size() > fits) {
+    std::size_t cut = rest.rfind(": ", fits);
+    if (cut != std::string::npos && cut > fits / 3) {
+      cut += 1;  // keep the colon on the first line
+    } else {
+      cut = rest.rfind(' ', fits);
+      if (cut == std::string::npos || cut == 0) break;
+    }
+    out += rest.substr(0, cut) + "\n";
+    const std::size_t next = rest.find_first_not_of(' ', cut);
+    rest = next == std::string::npos ? std::string() : rest.substr(next);
+  }
+  return out + rest;
+}
+
 }  // namespace
 
 void seriesColour(int i, unsigned char rgb[3]) {
@@ -92,7 +112,7 @@ std::vector<std::uint8_t> chartPng(const std::vector<ChartSeries>& series, const
     window.AddRenderer(renderer);
     vtkNew<vtkChartXY> chart;
     const int font = std::max(10, settings.height / 45);
-    chart->SetTitle(settings.title);
+    chart->SetTitle(wrappedTitle(settings.title, settings.width, font + 4));
     chart->GetTitleProperties()->SetFontSize(font + 4);
     chart->GetTitleProperties()->SetColor(0.05, 0.05, 0.05);
     chart->SetShowLegend(true);
@@ -100,10 +120,12 @@ std::vector<std::uint8_t> chartPng(const std::vector<ChartSeries>& series, const
     chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
     chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::BOTTOM);
     for (const ChartSeries& s : shown) {
-      vtkPlot* plot = chart->AddPlot(s.line ? vtkChart::LINE : vtkChart::POINTS);
+      // A line needs two points (VTK reports an error for fewer): a series of one point is its marker.
+      const bool line = s.line && s.x.size() >= 2;
+      vtkPlot* plot = chart->AddPlot(line ? vtkChart::LINE : vtkChart::POINTS);
       plot->SetInputData(table(s.x, s.y, s.label), 0, 1);
       plot->SetColor(s.rgb[0], s.rgb[1], s.rgb[2], 255);
-      plot->SetWidth(s.line ? 2.5f : 1.0f);
+      plot->SetWidth(line ? 2.5f : 1.0f);
       if (s.dashed) plot->GetPen()->SetLineType(vtkPen::DASH_LINE);
       if (auto* points = vtkPlotPoints::SafeDownCast(plot)) {
         points->SetMarkerStyle(vtkPlotPoints::CIRCLE);
