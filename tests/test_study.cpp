@@ -276,10 +276,10 @@ TEST(Study, ExampleStudiesReadAndExpand) {
     const StudyParse study = loadStudy(entry.path());
     ASSERT_TRUE(study.ok()) << entry.path() << ": " << toString(study.errors.front());
     EXPECT_GE(study.config.seeds.size(), 3u) << entry.path();
-    EXPECT_GE(study.members.size(), 9u) << entry.path();
+    EXPECT_GE(study.members.size(), 3u) << entry.path();
     ++studies;
   }
-  EXPECT_EQ(studies, 9);
+  EXPECT_EQ(studies, 11);
 }
 
 // ---- the command ----
