@@ -2,6 +2,7 @@
 // What the tests that drive the cubepack executable share: reading its output files and running it.
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "cubepack/io/checkpoint_file.hpp"
 
@@ -43,6 +46,29 @@ inline std::vector<std::string> fields(const std::string& line) {
   std::istringstream in(line);
   for (std::string field; std::getline(in, field, ',');) out.push_back(field);
   return out;
+}
+
+/// A study's members.csv without its wall_time column, which no two runs share.
+inline std::string withoutWallTime(const std::string& table) {
+  const auto rows = lines(table);
+  if (rows.empty()) return "";
+  const auto header = fields(rows.front());
+  const auto wall = std::find(header.begin(), header.end(), "wall_time") - header.begin();
+  std::string out;
+  for (const auto& row : rows) {
+    if (row.empty()) continue;
+    auto cells = fields(row);
+    if (wall < static_cast<long>(cells.size())) cells.erase(cells.begin() + wall);
+    for (const auto& cell : cells) out += cell + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+/// A job's summary.json without what depends on the wall clock.
+inline nlohmann::json withoutTimings(nlohmann::json summary) {
+  for (const char* key : {"wall_time_s", "element_sphere_steps_per_s", "body_steps_per_s"}) summary.erase(key);
+  return summary;
 }
 
 /// The path in single quotes for the shell.

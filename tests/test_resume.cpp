@@ -110,13 +110,6 @@ json smallJob() {
           {"output", {{"checkpoint_every", 0.2}}}};
 }
 
-
-/// summary.json without what depends on the wall clock.
-json withoutTimings(json summary) {
-  for (const char* key : {"wall_time_s", "element_sphere_steps_per_s", "body_steps_per_s"}) summary.erase(key);
-  return summary;
-}
-
 // Three whole jobs: 26 s in Release, minutes under the sanitizers, so it runs in the Release suite only.
 TEST_F(Resume, KilledJobResumedFromItsCheckpointEndsBitForBitSlow) {
   const auto job = write("job.json", smallJob()).string();

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "cubepack/io/result_file.hpp"
+#include "cli_support.hpp"
 #include "cubepack/server/progress_record_json.hpp"
 #include "server_support.hpp"
 #include "support/slurm_cluster.hpp"
@@ -17,6 +18,7 @@
 namespace {
 
 using namespace server_support;
+using cli_support::withoutTimings;
 
 /// The records of a finished NDJSON stream.
 std::vector<json> ndjsonRecords(const std::string& body) {
@@ -25,11 +27,6 @@ std::vector<json> ndjsonRecords(const std::string& body) {
   for (std::string line; std::getline(in, line);)
     if (!line.empty()) out.push_back(json::parse(line));
   return out;
-}
-
-json withoutTimings(json summary) {
-  for (const char* key : {"wall_time_s", "element_sphere_steps_per_s", "body_steps_per_s"}) summary.erase(key);
-  return summary;
 }
 
 std::size_t countLines(const std::string& text, const std::string& starting) {

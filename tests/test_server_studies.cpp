@@ -8,6 +8,7 @@
 namespace {
 
 using namespace server_support;
+using cli_support::withoutWallTime;
 
 /// A two-member study (Γ = 2 and 4, one seed) of the small job: one shared pour, then two short members.
 json twoMemberStudy() {
@@ -23,23 +24,6 @@ std::vector<json> ndjsonRecords(const std::string& body) {
   std::vector<json> out;
   for (const auto& line : cli_support::lines(body))
     if (!line.empty()) out.push_back(json::parse(line));
-  return out;
-}
-
-/// members.csv without the columns that measure the run rather than the packing (wall time).
-std::string withoutWallTime(const std::string& table) {
-  const auto rows = cli_support::lines(table);
-  if (rows.empty()) return "";
-  const auto header = cli_support::fields(rows.front());
-  const auto wall = std::find(header.begin(), header.end(), "wall_time") - header.begin();
-  std::string out;
-  for (const auto& row : rows) {
-    if (row.empty()) continue;
-    auto cells = cli_support::fields(row);
-    if (wall < static_cast<long>(cells.size())) cells.erase(cells.begin() + wall);
-    for (const auto& cell : cells) out += cell + ",";
-    out += "\n";
-  }
   return out;
 }
 

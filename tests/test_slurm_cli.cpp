@@ -28,22 +28,6 @@ json twoMemberStudy() {
       "output": { "probe_samples": 2000, "progress_every": 400 } } })");
 }
 
-/// members.csv without its wall_time column.
-std::string withoutWallTime(const std::string& table) {
-  const auto rows = lines(table);
-  if (rows.empty()) return "";
-  const auto header = fields(rows.front());
-  const auto wall = std::find(header.begin(), header.end(), "wall_time") - header.begin();
-  std::string out;
-  for (const auto& row : rows) {
-    auto cells = fields(row);
-    if (wall < static_cast<long>(cells.size())) cells.erase(cells.begin() + wall);
-    for (const auto& cell : cells) out += cell + ",";
-    out += "\n";
-  }
-  return out;
-}
-
 // Two whole studies (one on the cluster, one here): Release only.
 TEST(SlurmCli, StudyRunsAsArraysAndEndsWithTheTablesOfALocalStudySlow) {
   test_support::SlurmCluster cluster;

@@ -22,6 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
+using cli_support::withoutWallTime;
 
 /// A bed small enough to pour and shake in a second or two.
 ordered_json tinyBase() {
@@ -296,21 +297,6 @@ class StudyCommand : public testing::Test {
   void TearDown() override { fs::remove_all(dir_); }
   fs::path dir_;
 };
-
-/// members.csv without the wall-time column, which no two runs share.
-std::string withoutWallTime(const std::string& csv) {
-  std::string out;
-  const auto rows = cli_support::lines(csv);
-  const auto header = cli_support::fields(rows.at(0));
-  const auto column = std::find(header.begin(), header.end(), "wall_time") - header.begin();
-  for (const auto& line : rows) {
-    auto f = cli_support::fields(line);
-    if (static_cast<std::size_t>(column) < f.size()) f.erase(f.begin() + column);
-    for (const auto& x : f) out += x + ",";
-    out += "\n";
-  }
-  return out;
-}
 
 // Slow: three whole tiny studies; over three minutes under the sanitizers, where the server's study tests run
 // the same runner's members.
