@@ -82,7 +82,9 @@ TEST_F(ServerStudies, TwoMemberStudyStreamsItsMembersServesItsFilesAndEndsWithTh
   ASSERT_EQ(created["members"].size(), 2u);
   EXPECT_EQ(created["members"][0]["name"], "gamma=2_seed=1");
 
-  // The stream, followed from the start to the study's end.
+  // The stream, followed from the start to the study's end. NDJSON has no heartbeat: the stream is silent
+  // while the pour runs, which under the sanitizers on a busy machine can exceed the client's usual 60 s.
+  c.set_read_timeout(600, 0);
   auto streamed = c.Get("/api/studies/" + id + "/progress");
   ASSERT_TRUE(streamed);
   ASSERT_EQ(streamed->status, 200);
