@@ -1,5 +1,6 @@
 #include "cubepack/jobs/study_pictures.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -38,17 +39,22 @@ std::vector<std::string> writeStudyPictures(const std::filesystem::path& folder,
   const StudyConfig& config = study.config;
   const int loose = memberQuantity("loose_density"), final_density = memberQuantity("final_density");
 
-  // Density against each numeric axis; one curve per combination of the other axes' values, or one curve in
-  // all when the axes are zipped (their values then change together, point by point).
+  // Density against each numeric axis; one curve per combination of the other axes' values. Zipped axes change
+  // together, point by point: there only a non-numeric one (a method, say) splits the points into curves, the
+  // numeric ones (a box's depth and count beside its width) go along the curve.
+  auto numeric = [&](std::size_t k) {
+    return std::all_of(config.axes[k].values.begin(), config.axes[k].values.end(),
+                       [](const nlohmann::json& v) { return v.is_number(); });
+  };
   for (std::size_t k = 0; k < config.axes.size(); ++k) {
-    bool numeric = true;
-    for (const auto& v : config.axes[k].values) numeric = numeric && v.is_number();
-    if (!numeric) continue;
+    if (!numeric(k)) continue;
     std::map<std::string, std::vector<const StudyPoint*>> curves;
     for (const StudyPoint& p : summary.points) {
       std::string others;
-      for (std::size_t o = 0; o < config.axes.size() && !config.zip; ++o)
-        if (o != k) others += (others.empty() ? "" : ", ") + axisLabel(config, o) + " " + studyValueText(p.values[o]);
+      for (std::size_t o = 0; o < config.axes.size(); ++o) {
+        if (o == k || (config.zip && numeric(o))) continue;
+        others += (others.empty() ? "" : ", ") + axisLabel(config, o) + " " + studyValueText(p.values[o]);
+      }
       curves[others].push_back(&p);
     }
     std::vector<render::ChartSeries> series;
