@@ -42,17 +42,17 @@ std::vector<std::string> writeStudyPictures(const std::filesystem::path& folder,
   // Density against each numeric axis; one curve per combination of the other axes' values. Zipped axes change
   // together, point by point: there only a non-numeric one (a method, say) splits the points into curves, the
   // numeric ones (a box's depth and count beside its width) go along the curve.
-  auto numeric = [&](std::size_t k) {
-    return std::all_of(config.axes[k].values.begin(), config.axes[k].values.end(),
-                       [](const nlohmann::json& v) { return v.is_number(); });
-  };
+  std::vector<bool> numeric;
+  for (const StudyAxis& axis : config.axes)
+    numeric.push_back(std::all_of(axis.values.begin(), axis.values.end(),
+                                  [](const nlohmann::json& v) { return v.is_number(); }));
   for (std::size_t k = 0; k < config.axes.size(); ++k) {
-    if (!numeric(k)) continue;
+    if (!numeric[k]) continue;
     std::map<std::string, std::vector<const StudyPoint*>> curves;
     for (const StudyPoint& p : summary.points) {
       std::string others;
       for (std::size_t o = 0; o < config.axes.size(); ++o) {
-        if (o == k || (config.zip && numeric(o))) continue;
+        if (o == k || (config.zip && numeric[o])) continue;
         others += (others.empty() ? "" : ", ") + axisLabel(config, o) + " " + studyValueText(p.values[o]);
       }
       curves[others].push_back(&p);
