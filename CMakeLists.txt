@@ -13,8 +13,8 @@ option(CUBEPACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(CUBEPACK_BUILD_TESTS "Build the tests" ON)
 option(CUBEPACK_BUILD_BENCH "Build the benchmark drivers" ON)
 # A library's sources are compiled in batches of eight, each batch as one file: the headers they share (Eigen,
-# nlohmann-json, HDF5, VTK) are parsed and their templates compiled once a batch instead of once a file, which
-# makes a full build several times faster (the sanitizer build most). Names private to one source file must then
+# nlohmann-json, HDF5, VTK) are parsed and their templates compiled once a batch instead of once a file (the whole
+# sanitizer tree, tests included, took 33 min of CPU instead of 49). Names private to one source file must then
 # differ between the files of a library. The engine rounds the same either way (engine/CMakeLists.txt: no FMA contraction).
 option(CUBEPACK_UNITY_BUILD "Compile each library's sources in batches" ON)
 set(CMAKE_UNITY_BUILD ${CUBEPACK_UNITY_BUILD})
