@@ -1,6 +1,7 @@
 // Contact forces: the contact law on every candidate pair (each pair writes only its own output), then each
 // body sums its contacts in a fixed order. No two threads ever add into the same body, so the result does not
-// depend on the thread count.
+// depend on the thread count. On one thread the law's results are added into the bodies' sums as they come,
+// which is the same order (see computeForces) without a second pass over every body's contacts.
 #include <algorithm>
 
 #include "contact_lanes.hpp"
@@ -10,6 +11,13 @@ namespace cubepack {
 
 namespace {
 
+// Where the law's results go besides each contact's output: with `force` set, added into the bodies' contact
+// force and torque sums as each contact is evaluated (the one-thread path of computeForces).
+struct BodySums {
+  Vec3* force = nullptr;
+  Vec3* torque = nullptr;
+};
+
 // Touching contacts waiting for their law, in groups of four (contact_lanes.hpp): their kinematics, and what
 // the scatter needs besides the law's result. Filled lane by lane and evaluated when full, so that the lanes'
 // stores are long done when the law loads them as vectors.
@@ -18,8 +26,10 @@ struct LaneBatch {
   ContactLanes k[kGroups];
   int count = 0;
   long index[kSize];   ///< pair or wall contact
+  int body_i[kSize], body_j[kSize];
   Vec3 arm_i[kSize], arm_j[kSize];
   double overlap[kSize];
+  BodySums sums;
 
   ContactLanes& lanes(int slot) { return k[slot >> 2]; }
 
@@ -43,6 +53,14 @@ struct LaneBatch {
         if (two_bodies) o.torque_j = -arm_j[slot].cross(force) - rolling;
         o.overlap = overlap[slot];
         history[index[slot]] = Vec3(k[g].tx[l], k[g].ty[l], k[g].tz[l]);
+        if (sums.force) {
+          sums.force[body_i[slot]] += force;
+          sums.torque[body_i[slot]] += o.torque_i;
+          if (two_bodies) {
+            sums.force[body_j[slot]] -= force;
+            sums.torque[body_j[slot]] += o.torque_j;
+          }
+        }
       }
     }
     count = 0;
@@ -76,9 +94,10 @@ int pairsToEvaluate(const Periodicity& periodicity, const Spheres& spheres, cons
 
 // Called by every member of the team with its share of the pairs; `largest` is the member's own.
 void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
-                        long begin, long end, double& largest) {
+                        long begin, long end, double& largest, BodySums sums = {}) {
   const double dt = m.settings.time_step;
   LaneBatch batch;
+  batch.sums = sums;
   constexpr long kChunk = 512;
   long selected[kChunk];
   for (long chunk = begin; chunk < end; chunk += kChunk) {
@@ -113,6 +132,8 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
                   bodies.w[bi] - bodies.w[bj], pairs.history[p],
                   m.particle_pair.damping_per_pair ? pairs.damping[p] : 1.0);
       batch.index[l] = p;
+      batch.body_i[l] = bi;
+      batch.body_j[l] = bj;
       batch.arm_i[l] = arm_i;
       batch.arm_j[l] = arm_j;
       batch.overlap[l] = overlap;
@@ -124,9 +145,10 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
 }
 
 void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
-                      const Walls& walls, long begin, long end, double& largest) {
+                      const Walls& walls, long begin, long end, double& largest, BodySums sums = {}) {
   const double dt = m.settings.time_step;
   LaneBatch batch;
+  batch.sums = sums;
   for (long c = begin; c < end; ++c) {
     const int i = contacts.sphere[c], wall = contacts.wall[c];
     const double r = spheres.radius[i];
@@ -147,6 +169,7 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
     batch.lanes(l).set(l & 3, normal, overlap, r, 1.0 / bodies.inv_mass[b], walls.velocity[wall] - bodies.v[b] - bodies.w[b].cross(arm),
                 bodies.w[b], contacts.history[c], m.wall_pair.damping_per_pair ? contacts.damping[c] : 1.0);
     batch.index[l] = c;
+    batch.body_i[l] = b;
     batch.arm_i[l] = arm;
     batch.overlap[l] = overlap;
     if (batch.count == LaneBatch::kSize) batch.flush(m.wall_pair, dt, contacts.out, contacts.history, false);
@@ -215,6 +238,26 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
   Slot slots[ThreadTeam::kMaxSize];
   if (m.particle_pair.damping_per_pair || m.wall_pair.damping_per_pair)
     pairDampingShares(m, bodies, spheres, pairs, wall_contacts, walls, team);
+  if (members == 1) {
+    // The law's results go into the sums as they come: contacts in the order of the pairs' index, then of the
+    // walls', which is each body's incidence order, so the sums are bitwise those of sumBody.
+    std::fill(bodies.F_contact.begin(), bodies.F_contact.end(), Vec3::Zero());
+    std::fill(bodies.T.begin(), bodies.T.end(), Vec3::Zero());
+    const BodySums sums{bodies.F_contact.data(), bodies.T.data()};
+    double largest = 0;
+    sphereSphereForces(m, bodies, spheres, pairs, 0, pair_count, largest, sums);
+    sphereWallForces(m, bodies, spheres, wall_contacts, walls, 0, wall_count, largest, sums);
+    stats.max_overlap = std::max(stats.max_overlap, largest);
+    int bad = -1;
+    for (int b = 0; b < n; ++b) {
+      bodies.F[b] = bodies.F_contact[b] + m.settings.gravity / bodies.inv_mass[b];
+      if (kick_dt > 0) {
+        kickBody(bodies, b, 0.5 * kick_dt);
+        if (bad < 0 && !finiteBody(bodies, b)) bad = b;
+      }
+    }
+    return bad;
+  }
   // One team for the whole stage: the contact laws of pairs and walls (no barrier between them), one barrier,
   // then the per-body sums and kicks.
   forEachMember(team, members, [&](int t, int nt) {
