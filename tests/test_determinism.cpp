@@ -31,16 +31,17 @@ constexpr long kSteps = 3000;
 // The state after kSteps. A build for a target with AVX and FMA (-march=native on this machine) and one for
 // a plain x86-64 (the sanitizer build) differ in the last bits, so each has its own pin. Re-pin only for a
 // change that deliberately alters the floating-point order of the step, and say so in its commit message.
-// Plain x86-64: the hash of the step as first pinned, never changed since. AVX and FMA: re-pinned when the
-// engine stopped letting the compiler fuse multiplies and adds (-ffp-contract=off), which it had done in
-// different places in different copies of the same code, and again when this test's own code (the bed it
-// sets up) was compiled so too: until then the hash depended on where the compiler fused in this file, and
-// changed with its optimisation level. It still differs from plain x86-64's: Eigen's vector code uses fused
-// multiply-adds of its own where the target has them.
+// AVX and FMA: re-pinned when the engine stopped letting the compiler fuse multiplies and adds
+// (-ffp-contract=off), which it had done in different places in different copies of the same code, and again
+// when this test's own code (the bed it sets up) was compiled so too: until then the hash depended on where the
+// compiler fused in this file, and changed with its optimisation level. It still differs from plain x86-64's:
+// Eigen's vector code uses fused multiply-adds of its own where the target has them. Both re-pinned when a
+// union cube's three moments of inertia were made exactly equal (they had differed by the grid integral's
+// error, 1e-6 of themselves for this cube): the bed's cubes now turn as the symmetric tops they are.
 #if defined(__FMA__)
-constexpr std::uint64_t kPinnedHash = 0x3412cc120a1b1ae1ull;
+constexpr std::uint64_t kPinnedHash = 0xefda514d7d127fd1ull;
 #else
-constexpr std::uint64_t kPinnedHash = 0x6cb94d34a157a77bull;
+constexpr std::uint64_t kPinnedHash = 0xbfdd732eac4d7810ull;
 #endif
 
 /// FNV-1a over the bytes of doubles.

@@ -130,6 +130,33 @@ TEST(MassProperties, FineLatticeConvergesToSolidCube) {
   EXPECT_LT(previous_m, 0.1);
 }
 
+TEST(MassProperties, UnionLatticeKeepsItsBoxSymmetry) {
+  // The union of a cube lattice has three equal moments and its centre at the box's; a square cuboid two. The
+  // grid integral alone gives moments that differ by up to 5e-5 of themselves; the symmetric values must lie
+  // within its error estimate of the integral (unionMassProperties of the same spheres).
+  for (const Vec3 sides : {Vec3(kEdge, kEdge, kEdge), Vec3(kEdge, kEdge, 2 * kEdge)}) {
+    for (int n : {3, 4, 5}) {
+      ShapeSpec spec;
+      spec.type = sides.x() == sides.z() ? ShapeSpec::Type::Cube : ShapeSpec::Type::Cuboid;
+      spec.sides = sides;
+      spec.spheres_per_edge = n;
+      const ShapeTemplate t = makeTemplate(spec, kDensity, MassModel::Union);
+      EXPECT_EQ(t.inertia.x(), t.inertia.y()) << "n = " << n;
+      if (spec.type == ShapeSpec::Type::Cube) EXPECT_EQ(t.inertia.y(), t.inertia.z()) << "n = " << n;
+      EXPECT_EQ(t.shape_centre, Vec3::Zero());
+      std::vector<Vec3> centres;
+      std::vector<double> radii;
+      std::vector<bool> surface;
+      layoutSpheres(spec, centres, radii, surface);
+      const MassProperties raw = unionMassProperties(centres, radii);
+      for (int k = 0; k < 3; ++k)
+        EXPECT_LE(std::abs(t.mass_properties.inertia_per_density(k, k) - raw.inertia_per_density(k, k)),
+                  raw.inertia_error)
+            << "n = " << n << ", axis " << k;
+    }
+  }
+}
+
 TEST(MassProperties, SurfaceSpheresOfCubeLattice) {
   // Only lattice sites with a coordinate at 0 or n - 1 can touch anything: n^3 - (n - 2)^3 of them.
   for (int n : {3, 4, 5}) {

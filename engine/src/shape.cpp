@@ -163,6 +163,28 @@ MassProperties solidMassProperties(const ShapeSpec& spec) {
   return p;
 }
 
+// A lattice of equal spheres has the mirror symmetries of its box: its centre is the box's, its inertia tensor
+// is diagonal, and the moments about axes whose sides are equal are equal. The grid integral keeps these only
+// to within its error (the three moments of a union cube differ by 1e-6 to 5e-5 of themselves), which would
+// make every cube a slightly asymmetric top, turned by the general rotor split with its five sub-rotations
+// each step instead of one exact turn about omega. The symmetric values lie within that error.
+void imposeBoxSymmetry(const Vec3& sides, MassProperties& mp) {
+  mp.centre.setZero();
+  const Vec3 moments = mp.inertia_per_density.diagonal();
+  Vec3 symmetric;
+  for (int k = 0; k < 3; ++k) {
+    double sum = 0;
+    int equal = 0;
+    for (int l = 0; l < 3; ++l)
+      if (sides[l] == sides[k]) {
+        sum += moments[l];
+        ++equal;
+      }
+    symmetric[k] = sum / equal;
+  }
+  mp.inertia_per_density = symmetric.asDiagonal();
+}
+
 }  // namespace
 
 void layoutSpheres(const ShapeSpec& spec, std::vector<Vec3>& centres, std::vector<double>& radii,
@@ -229,6 +251,8 @@ ShapeTemplate makeTemplate(const ShapeSpec& spec, double density, MassModel mode
   std::vector<Vec3> centres;
   layoutSpheres(spec, centres, t.radii, t.surface);
   t.mass_properties = model == MassModel::Solid ? solidMassProperties(spec) : unionMassProperties(centres, t.radii, resolution);
+  if (model == MassModel::Union && (spec.type == ShapeSpec::Type::Cube || spec.type == ShapeSpec::Type::Cuboid))
+    imposeBoxSymmetry(spec.sides, t.mass_properties);
   const MassProperties& mp = t.mass_properties;
   t.mass = density * mp.volume;
   t.shape_centre = mp.centre;
