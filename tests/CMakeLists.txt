@@ -36,11 +36,14 @@ endif()
 
 # Under the sanitizers the tests' own code is built with AddressSanitizer alone: UndefinedBehaviorSanitizer, which
 # stays on for every layer they test (and is linked in), makes the GoogleTest and nlohmann-json templates in each test
-# file compile about four times slower, and the tests' own arithmetic is not what the sanitizer build is for.
+# file compile about four times slower, and the tests' own arithmetic is not what the sanitizer build is for. And
+# without optimisation: a test file compiles in about 60 % of the time it takes at -O1 (the server's API test, without
+# the precompiled header: 23 s against 38 s), and a test's running time is spent in the libraries, which keep -O1.
 if(CUBEPACK_SANITIZE)
   get_directory_property(CUBEPACK_TEST_DIRECTORY_OPTIONS COMPILE_OPTIONS)
   list(TRANSFORM CUBEPACK_TEST_DIRECTORY_OPTIONS REPLACE "^-fsanitize=address,undefined$" "-fsanitize=address")
   list(REMOVE_ITEM CUBEPACK_TEST_DIRECTORY_OPTIONS -fno-sanitize-recover=undefined)
+  list(APPEND CUBEPACK_TEST_DIRECTORY_OPTIONS -O0)
   set_directory_properties(PROPERTIES COMPILE_OPTIONS "${CUBEPACK_TEST_DIRECTORY_OPTIONS}")
 endif()
 
