@@ -36,8 +36,9 @@ struct LaneBatch {
   // Evaluate the law on the waiting contacts and write each one's output and history. Never inlined: the one
   // compiled copy serves every call, so the compiler's choice of fused multiply-adds is the same for every
   // contact, whether its batch is flushed full or at the end of a thread's share.
-  __attribute__((noinline)) void flush(const PairParameters& law, double dt, std::vector<ContactOutput>& out, std::vector<Vec3>& history,
-             bool two_bodies) {
+  __attribute__((noinline)) void flush(const PairParameters& law, double dt, std::vector<ContactOutput>& out,
+                                       std::vector<ContactTorques>& torques, std::vector<Vec3>& history,
+                                       bool two_bodies) {
     if (count == 0) return;
     const int groups = (count + 3) / 4;
     if (count % 4) k[groups - 1].pad(count % 4);
@@ -49,17 +50,19 @@ struct LaneBatch {
         const Vec3 force(f.fx[l], f.fy[l], f.fz[l]), rolling(f.mx[l], f.my[l], f.mz[l]);
         ContactOutput& o = out[index[slot]];
         o.force_i = force;
-        o.torque_i = arm_i[slot].cross(force) + rolling;
-        if (two_bodies) o.torque_j = -arm_j[slot].cross(force) - rolling;
         o.overlap = overlap[slot];
         history[index[slot]] = Vec3(k[g].tx[l], k[g].ty[l], k[g].tz[l]);
+        const Vec3 torque_i = arm_i[slot].cross(force) + rolling;
+        const Vec3 torque_j = two_bodies ? Vec3(-arm_j[slot].cross(force) - rolling) : Vec3::Zero();
         if (sums.force) {
           sums.force[body_i[slot]] += force;
-          sums.torque[body_i[slot]] += o.torque_i;
+          sums.torque[body_i[slot]] += torque_i;
           if (two_bodies) {
             sums.force[body_j[slot]] -= force;
-            sums.torque[body_j[slot]] += o.torque_j;
+            sums.torque[body_j[slot]] += torque_j;
           }
+        } else {
+          torques[index[slot]] = {torque_i, torque_j};
         }
       }
     }
@@ -70,10 +73,12 @@ struct LaneBatch {
 // The pairs of [begin, end) that need the contact law or just separated: those whose spheres may overlap
 // (the test of sphereSphereForces with a relative margin of 1e-12, so it never drops a pair that test keeps)
 // and those touching at the last step. Written to `out` in order, without a branch per pair: most candidates
-// are apart, and which ones is no pattern a branch predictor can learn. Returns their number.
-template <bool kPeriodic>
+// are apart, and which ones is no pattern a branch predictor can learn. Returns their number. With
+// kOneRadius every sphere has radius `one_radius`, and the radii are not read: loads of a partner's data are
+// what the search waits for, in no order the cache can foresee.
+template <bool kPeriodic, bool kOneRadius>
 int pairsToEvaluate(const Periodicity& periodicity, const Spheres& spheres, const PairContacts& pairs, long begin,
-                    long end, long* out) {
+                    long end, double one_radius, long* out) {
   const int* first = pairs.first.data();
   const int* partner = pairs.list.partner.data();
   const unsigned char* touching = pairs.touching.data();
@@ -84,7 +89,7 @@ int pairsToEvaluate(const Periodicity& periodicity, const Spheres& spheres, cons
     const int i = first[p], j = partner[p];
     Vec3 d = pos[j] - pos[i];
     if constexpr (kPeriodic) d = periodicity.minimumImage(d);
-    const double reach = radius[i] + radius[j];
+    const double reach = kOneRadius ? one_radius + one_radius : radius[i] + radius[j];
     const bool near = d.x() * d.x() + d.y() * d.y() + d.z() * d.z() < reach * reach * (1 + 1e-12);
     out[n] = p;
     n += near | (touching[p] != 0);
@@ -98,16 +103,22 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
   const double dt = m.settings.time_step;
   LaneBatch batch;
   batch.sums = sums;
+  const bool one_radius = spheres.min_radius == spheres.max_radius;  // mono-sized element spheres
+  const double r = spheres.min_radius;
   constexpr long kChunk = 512;
   long selected[kChunk];
   for (long chunk = begin; chunk < end; chunk += kChunk) {
     const long chunk_end = std::min(end, chunk + kChunk);
-    const int count = m.periodicity.any() ? pairsToEvaluate<true>(m.periodicity, spheres, pairs, chunk, chunk_end, selected)
-                                          : pairsToEvaluate<false>(m.periodicity, spheres, pairs, chunk, chunk_end, selected);
+    const int count =
+        m.periodicity.any()
+            ? (one_radius ? pairsToEvaluate<true, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, selected)
+                          : pairsToEvaluate<true, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, selected))
+            : (one_radius ? pairsToEvaluate<false, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, selected)
+                          : pairsToEvaluate<false, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, selected));
     for (int s = 0; s < count; ++s) {
       const long p = selected[s];
       const int i = pairs.first[p], j = pairs.list.partner[p];
-      const double ri = spheres.radius[i], rj = spheres.radius[j];
+      const double ri = one_radius ? r : spheres.radius[i], rj = one_radius ? r : spheres.radius[j];
       const Vec3 d = m.periodicity.minimumImage(spheres.pos[j] - spheres.pos[i]);
       const double dist2 = d.squaredNorm();
       if (dist2 >= (ri + rj) * (ri + rj)) {
@@ -137,11 +148,11 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
       batch.arm_i[l] = arm_i;
       batch.arm_j[l] = arm_j;
       batch.overlap[l] = overlap;
-      if (batch.count == LaneBatch::kSize) batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
+      if (batch.count == LaneBatch::kSize) batch.flush(m.particle_pair, dt, pairs.out, pairs.torques, pairs.history, true);
       largest = std::max(largest, overlap);
     }
   }
-  batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
+  batch.flush(m.particle_pair, dt, pairs.out, pairs.torques, pairs.history, true);
 }
 
 void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
@@ -172,10 +183,10 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
     batch.body_i[l] = b;
     batch.arm_i[l] = arm;
     batch.overlap[l] = overlap;
-    if (batch.count == LaneBatch::kSize) batch.flush(m.wall_pair, dt, contacts.out, contacts.history, false);
+    if (batch.count == LaneBatch::kSize) batch.flush(m.wall_pair, dt, contacts.out, contacts.torques, contacts.history, false);
     largest = std::max(largest, overlap);
   }
-  batch.flush(m.wall_pair, dt, contacts.out, contacts.history, false);
+  batch.flush(m.wall_pair, dt, contacts.out, contacts.torques, contacts.history, false);
 }
 
 // Body b's force and torque: its touching contacts summed in incidence order (pairs by index, then walls).
@@ -189,16 +200,15 @@ inline void sumBody(const Model& m, Bodies& bodies, const PairContacts& pairs, c
     const int entry = bodies.incident[e];
     if (entry < 0) {  // the walls come after the pairs: one change of this branch per body
       if (!wall_contacts.touching[-1 - entry]) continue;
-      const ContactOutput& out = wall_contacts.out[-1 - entry];
-      force += out.force_i;
-      torque += out.torque_i;
+      force += wall_contacts.out[-1 - entry].force_i;
+      torque += wall_contacts.torques[-1 - entry].torque_i;
     } else {
       const int p = entry >> 1;
-      const ContactOutput& out = pairs.out[p];
+      const ContactTorques& t = pairs.torques[p];
       const double on = pairs.touching[p];  // 1 or 0
       const double sign = entry & 1 ? -on : on;
-      force += sign * out.force_i;  // -x added is bitwise x subtracted
-      torque += on * (entry & 1 ? out.torque_j : out.torque_i);
+      force += sign * pairs.out[p].force_i;  // -x added is bitwise x subtracted
+      torque += on * (entry & 1 ? t.torque_j : t.torque_i);
     }
   }
   bodies.F_contact[b] = force;

@@ -40,6 +40,7 @@ void buildWallCandidates(const Model& m, double skin, const Spheres& spheres, Wa
   old_history.swap(contacts.history);
   if (wall_count == 0) {
     contacts.out.clear();
+    contacts.torques.clear();
     contacts.touching.clear();
     return;
   }
@@ -73,6 +74,7 @@ void buildWallCandidates(const Model& m, double skin, const Spheres& spheres, Wa
       contacts.history[c] = old_history[a];
   }
   contacts.out.resize(contacts.size());
+  contacts.torques.resize(contacts.size());
   contacts.touching.assign(contacts.size(), 1);
 }
 
@@ -167,6 +169,7 @@ void rebuildContactLists(const Model& m, ListSkin& skin, Bodies& bodies, Spheres
   for (int i = 0; i < rows; ++i)
     for (int p = pairs.list.row_start[i]; p < pairs.list.row_start[i + 1]; ++p) pairs.first[p] = i;
   pairs.out.resize(pairs.size());
+  pairs.torques.resize(pairs.size());
   pairs.touching.assign(pairs.size(), 1);
 
   buildWallCandidates(m, skin.length, spheres, wall_contacts, walls);

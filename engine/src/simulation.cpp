@@ -32,6 +32,9 @@ Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 int Simulation::addShape(const ShapeTemplate& shape) {
   if (!(shape.mass > 0) || !(shape.inertia.minCoeff() > 0)) throw std::invalid_argument("shape without mass or inertia");
   s_->model.shapes.push_back(shape);
+  Spheres& spheres = s_->spheres;
+  spheres.shape_local_begin.push_back(static_cast<int>(spheres.shape_local.size()));
+  spheres.shape_local.insert(spheres.shape_local.end(), shape.centres.begin(), shape.centres.end());
   return static_cast<int>(s_->model.shapes.size()) - 1;
 }
 
@@ -59,14 +62,13 @@ int Simulation::addBody(const BodyInit& body) {
     if (!t.surface[k]) continue;
     spheres.body.push_back(b);
     spheres.element.push_back(static_cast<int>(k));
-    spheres.local.push_back(t.centres[k]);
     spheres.radius.push_back(t.radii[k]);
     spheres.pos.push_back(body.position);
     spheres.pos_at_build.push_back(body.position);
   }
   bodies.sphere_begin.push_back(spheres.count());
   double reach = 0;
-  for (int k = bodies.sphere_begin[b]; k < bodies.sphere_begin[b + 1]; ++k) reach = std::max(reach, spheres.local[k].norm());
+  for (int k = bodies.sphere_begin[b]; k < bodies.sphere_begin[b + 1]; ++k) reach = std::max(reach, spheres.local(k, body.shape).norm());
   bodies.reach.push_back(reach);
   bodies.x_at_build.push_back(body.position);
   bodies.q_at_build.push_back(Quat::Identity());
@@ -336,12 +338,14 @@ void Simulation::restoreDynamicState(const DynamicState& d) {
   pairs.first = d.pair_sphere_i;
   pairs.history = d.pair_history;
   pairs.out.assign(pairs.first.size(), ContactOutput{});
+  pairs.torques.assign(pairs.first.size(), ContactTorques{});
   pairs.touching.assign(pairs.first.size(), 1);
   WallContacts& wc = s.wall_contacts;
   wc.sphere = d.wall_sphere;
   wc.wall = d.wall_index;
   wc.history = d.wall_history;
   wc.out.assign(wc.sphere.size(), ContactOutput{});
+  wc.torques.assign(wc.sphere.size(), ContactTorques{});
   wc.touching.assign(wc.sphere.size(), 1);
   if (lists_fit && d.lists_current) {
     s.spheres.pos_at_build = d.sphere_position_at_build;

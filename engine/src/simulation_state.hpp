@@ -10,12 +10,17 @@
 
 namespace cubepack {
 
-/// What one contact contributes to its bodies in one step.
+/// What one contact exerts in one step.
 struct ContactOutput {
   Vec3 force_i = Vec3::Zero();   ///< force on body i (N); body j gets -force_i
-  Vec3 torque_i = Vec3::Zero();  ///< torque on body i about its centre (N m)
-  Vec3 torque_j = Vec3::Zero();  ///< torque on body j about its centre (N m); unused for walls
   double overlap = 0;            ///< > 0 while touching (m)
+};
+
+/// The torques of one contact about its bodies' centres, kept only for the per-body sums of several threads
+/// (contact_forces.cpp); one thread adds them into the sums as they are computed.
+struct ContactTorques {
+  Vec3 torque_i = Vec3::Zero();  ///< on body i (N m)
+  Vec3 torque_j = Vec3::Zero();  ///< on body j (N m); unused for walls
 };
 
 /// A wall of either kind, as the contact stages see it.
@@ -112,7 +117,10 @@ struct SphereMotion {
 /// The surface element spheres, index i (interior ones never touch anything and are not kept).
 struct Spheres {
   std::vector<int> body, element;   ///< owning body; element index in its template
-  std::vector<Vec3> local;          ///< centre in the body's principal frame (m)
+  // Centres in the body's principal frame are the shapes' own, kept once: every shape's element centres, shape
+  // after shape; shape s's start at shape_local_begin[s], so sphere k's is local(k) below.
+  std::vector<Vec3> shape_local;
+  std::vector<int> shape_local_begin;
   std::vector<double> radius;
   std::vector<Vec3> pos;            ///< centre, world frame (m)
   std::vector<Vec3> pos_at_build;   ///< centre when the lists were built
@@ -123,11 +131,14 @@ struct Spheres {
   // anything before the lists are rebuilt), and a bound of every sphere's displacement from the bodies' motion
   // since the build says whether the exact displacement must be computed.
   std::vector<int> active_begin, active;
+  std::vector<int> active_local;    ///< shape_local index of each entry of `active`
   bool bounds_known = false;        ///< active lists and the bodies' poses at the build are set
   double min_radius = 1e300;        ///< smallest radius (m)
   double max_radius = 0;            ///< largest (m)
 
   int count() const { return static_cast<int>(body.size()); }
+  /// Sphere k's centre in the principal frame of its body, whose shape is `shape` (m).
+  const Vec3& local(int k, int shape) const { return shape_local[shape_local_begin[shape] + element[k]]; }
 };
 
 /// Sphere-sphere candidate pairs (within the skin), index p, with their tangential history and outputs.
@@ -136,6 +147,7 @@ struct PairContacts {
   std::vector<int> first;           ///< first sphere of each pair (the row of the compressed list)
   std::vector<Vec3> history;        ///< tangential displacement (m)
   std::vector<ContactOutput> out;   ///< valid where `touching`
+  std::vector<ContactTorques> torques;  ///< valid where `touching`, after a force evaluation on several threads
   std::vector<unsigned char> touching;  ///< touching at the last force evaluation (1 after a list build: unknown)
   std::vector<double> damping;      ///< dashpot share in its body pair (pair damping scope; pair_damping.cpp)
 
@@ -147,6 +159,7 @@ struct WallContacts {
   std::vector<int> sphere, wall;
   std::vector<Vec3> history;        ///< tangential displacement (m)
   std::vector<ContactOutput> out;   ///< valid where `touching`
+  std::vector<ContactTorques> torques;  ///< as PairContacts::torques
   std::vector<unsigned char> touching;  ///< touching at the last force evaluation (1 after a list build: unknown)
   std::vector<double> damping;      ///< dashpot share in its body-wall pair (pair damping scope)
 

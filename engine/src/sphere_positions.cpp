@@ -11,7 +11,7 @@ void placeSpheres(Bodies& bodies, Spheres& spheres, int b, SphereMotion& moved) 
   const Mat3 R = bodies.q[b].toRotationMatrix();
   bodies.w[b] = R * bodies.L_body[b].cwiseProduct(bodies.inv_inertia[b]);
   for (int k = bodies.sphere_begin[b]; k < bodies.sphere_begin[b + 1]; ++k) {
-    spheres.pos[k] = bodies.x[b] + R * spheres.local[k];
+    spheres.pos[k] = bodies.x[b] + R * spheres.local(k, bodies.shape[b]);
     const Vec3 d = spheres.pos[k] - spheres.pos_at_build[k];
     moved.largest = std::max(moved.largest, d.squaredNorm());
     moved.add(d);
@@ -22,8 +22,7 @@ void placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b, SphereMotion& m
   const Mat3 R = bodies.q[b].toRotationMatrix();
   bodies.w[b] = R * bodies.L_body[b].cwiseProduct(bodies.inv_inertia[b]);
   for (int a = spheres.active_begin[b]; a < spheres.active_begin[b + 1]; ++a) {
-    const int k = spheres.active[a];
-    spheres.pos[k] = bodies.x[b] + R * spheres.local[k];
+    spheres.pos[spheres.active[a]] = bodies.x[b] + R * spheres.shape_local[spheres.active_local[a]];
   }
   // A sphere at distance l from the centre moves by at most |dx| + 2 sin(theta/2) l when the body moves by dx
   // and turns by theta; sin(theta/2) is the length of the vector part of the turn's quaternion. The margin
@@ -60,9 +59,13 @@ void findActiveSpheres(const Bodies& bodies, Spheres& spheres, const PairContact
   const int n = bodies.count();
   spheres.active_begin.assign(n + 1, 0);
   spheres.active.clear();
+  spheres.active_local.clear();
   for (int b = 0; b < n; ++b) {
     for (int k = bodies.sphere_begin[b]; k < bodies.sphere_begin[b + 1]; ++k)
-      if (in_list[k]) spheres.active.push_back(k);
+      if (in_list[k]) {
+        spheres.active.push_back(k);
+        spheres.active_local.push_back(spheres.shape_local_begin[bodies.shape[b]] + spheres.element[k]);
+      }
     spheres.active_begin[b + 1] = static_cast<int>(spheres.active.size());
   }
 }
