@@ -1,7 +1,8 @@
 // Contact forces: the contact law on every candidate pair (each pair writes only its own output), then each
-// body sums its contacts in a fixed order. No two threads ever add into the same body, so the result does not
-// depend on the thread count. On one thread the law's results are added into the bodies' sums as they come,
-// which is the same order (see computeForces) without a second pass over every body's contacts.
+// body's sum of its touching contacts, always in the same order: pairs by index, then walls by index. On one
+// thread the law's results are added into the sums as they come, which is that order; on several, each thread
+// lists the contacts it evaluated, and after a barrier each sums its own bodies from all the lists in turn. No
+// two threads ever add into the same body, so the result does not depend on the thread count.
 #include <algorithm>
 
 #include "contact_lanes.hpp"
@@ -11,11 +12,12 @@ namespace cubepack {
 
 namespace {
 
-// Where the law's results go besides each contact's output: with `force` set, added into the bodies' contact
-// force and torque sums as each contact is evaluated (the one-thread path of computeForces).
-struct BodySums {
-  Vec3* force = nullptr;
+// Where each evaluated contact goes besides its output and history: on one thread straight into the bodies'
+// contact force and torque sums; on several, its torques are stored and it is listed for the sums.
+struct ContactSink {
+  Vec3* force = nullptr;   ///< the sums (one thread), or null
   Vec3* torque = nullptr;
+  std::vector<TouchingContact>* touched = nullptr;  ///< this member's list (several threads)
 };
 
 // Touching contacts waiting for their law, in groups of four (contact_lanes.hpp): their kinematics, and what
@@ -29,7 +31,7 @@ struct LaneBatch {
   int body_i[kSize], body_j[kSize];
   Vec3 arm_i[kSize], arm_j[kSize];
   double overlap[kSize];
-  BodySums sums;
+  ContactSink sink;
 
   ContactLanes& lanes(int slot) { return k[slot >> 2]; }
 
@@ -54,15 +56,16 @@ struct LaneBatch {
         history[index[slot]] = Vec3(k[g].tx[l], k[g].ty[l], k[g].tz[l]);
         const Vec3 torque_i = arm_i[slot].cross(force) + rolling;
         const Vec3 torque_j = two_bodies ? Vec3(-arm_j[slot].cross(force) - rolling) : Vec3::Zero();
-        if (sums.force) {
-          sums.force[body_i[slot]] += force;
-          sums.torque[body_i[slot]] += torque_i;
+        if (sink.force) {
+          sink.force[body_i[slot]] += force;
+          sink.torque[body_i[slot]] += torque_i;
           if (two_bodies) {
-            sums.force[body_j[slot]] -= force;
-            sums.torque[body_j[slot]] += torque_j;
+            sink.force[body_j[slot]] -= force;
+            sink.torque[body_j[slot]] += torque_j;
           }
         } else {
           torques[index[slot]] = {torque_i, torque_j};
+          sink.touched->push_back({index[slot], body_i[slot], body_j[slot]});
         }
       }
     }
@@ -99,10 +102,10 @@ int pairsToEvaluate(const Periodicity& periodicity, const Spheres& spheres, cons
 
 // Called by every member of the team with its share of the pairs; `largest` is the member's own.
 void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
-                        long begin, long end, double& largest, BodySums sums = {}) {
+                        long begin, long end, double& largest, ContactSink sink) {
   const double dt = m.settings.time_step;
   LaneBatch batch;
-  batch.sums = sums;
+  batch.sink = sink;
   const bool one_radius = spheres.min_radius == spheres.max_radius;  // mono-sized element spheres
   const double r = spheres.min_radius;
   constexpr long kChunk = 512;
@@ -156,10 +159,10 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
 }
 
 void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
-                      const Walls& walls, long begin, long end, double& largest, BodySums sums = {}) {
+                      const Walls& walls, long begin, long end, double& largest, ContactSink sink) {
   const double dt = m.settings.time_step;
   LaneBatch batch;
-  batch.sums = sums;
+  batch.sink = sink;
   for (long c = begin; c < end; ++c) {
     const int i = contacts.sphere[c], wall = contacts.wall[c];
     const double r = spheres.radius[i];
@@ -189,48 +192,33 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
   batch.flush(m.wall_pair, dt, contacts.out, contacts.torques, contacts.history, false);
 }
 
-// Body b's force and torque: its touching contacts summed in incidence order (pairs by index, then walls).
-// A contact not touching adds a signed zero (its output, possibly stale, times 0), which leaves the sums
-// bitwise as they were: they start at +0, and no sum of finite terms started at +0 is ever -0. Adding it
-// instead of branching on `touching` and on the side spares a branch the predictor cannot learn.
-inline void sumBody(const Model& m, Bodies& bodies, const PairContacts& pairs, const WallContacts& wall_contacts,
-                    int b) {
-  Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-  for (int e = bodies.incident_start[b]; e < bodies.incident_start[b + 1]; ++e) {
-    const int entry = bodies.incident[e];
-    if (entry < 0) {  // the walls come after the pairs: one change of this branch per body
-      if (!wall_contacts.touching[-1 - entry]) continue;
-      force += wall_contacts.out[-1 - entry].force_i;
-      torque += wall_contacts.torques[-1 - entry].torque_i;
-    } else {
-      const int p = entry >> 1;
-      const ContactTorques& t = pairs.torques[p];
-      const double on = pairs.touching[p];  // 1 or 0
-      const double sign = entry & 1 ? -on : on;
-      force += sign * pairs.out[p].force_i;  // -x added is bitwise x subtracted
-      torque += on * (entry & 1 ? t.torque_j : t.torque_i);
+// Member t's bodies [lo, hi): their sums from every member's list of touching contacts, members in turn and
+// pairs before walls, which is the order one thread adds them in.
+void sumBodies(Bodies& bodies, const PairContacts& pairs, const WallContacts& wall_contacts, int members, int lo,
+               int hi) {
+  for (int b = lo; b < hi; ++b) {
+    bodies.F_contact[b].setZero();
+    bodies.T[b].setZero();
+  }
+  const auto mine = [&](int b) { return static_cast<unsigned>(b - lo) < static_cast<unsigned>(hi - lo); };
+  for (int u = 0; u < members; ++u)
+    for (const TouchingContact& c : pairs.touched[u]) {
+      const Vec3& force = pairs.out[c.index].force_i;
+      if (mine(c.body_i)) {
+        bodies.F_contact[c.body_i] += force;
+        bodies.T[c.body_i] += pairs.torques[c.index].torque_i;
+      }
+      if (mine(c.body_j)) {
+        bodies.F_contact[c.body_j] -= force;
+        bodies.T[c.body_j] += pairs.torques[c.index].torque_j;
+      }
     }
-  }
-  bodies.F_contact[b] = force;
-  bodies.F[b] = force + m.settings.gravity / bodies.inv_mass[b];
-  bodies.T[b] = torque;
-}
-
-// The first body of thread t's share of the gather: bodies split so that each thread sums about as many
-// contact entries (plus a fixed cost per body for the kick), not as many bodies. Which thread sums a body
-// never changes its result.
-int gatherSplit(const Bodies& bodies, int t, int threads) {
-  constexpr long kBodyCost = 8;  // a body's kick and check, in contact entries
-  const int n = bodies.count();
-  const std::vector<int>& start = bodies.incident_start;
-  const long total = start[n] + kBodyCost * n;
-  const long target = total * t / threads;
-  int lo = 0, hi = n;  // the first b with start[b] + kBodyCost b >= target
-  while (lo < hi) {
-    const int mid = (lo + hi) / 2;
-    if (start[mid] + kBodyCost * mid < target) lo = mid + 1; else hi = mid;
-  }
-  return lo;
+  for (int u = 0; u < members; ++u)
+    for (const TouchingContact& c : wall_contacts.touched[u])
+      if (mine(c.body_i)) {
+        bodies.F_contact[c.body_i] += wall_contacts.out[c.index].force_i;
+        bodies.T[c.body_i] += wall_contacts.torques[c.index].torque_i;
+      }
 }
 
 }  // namespace
@@ -249,11 +237,9 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
   if (m.particle_pair.damping_per_pair || m.wall_pair.damping_per_pair)
     pairDampingShares(m, bodies, spheres, pairs, wall_contacts, walls, team);
   if (members == 1) {
-    // The law's results go into the sums as they come: contacts in the order of the pairs' index, then of the
-    // walls', which is each body's incidence order, so the sums are bitwise those of sumBody.
     std::fill(bodies.F_contact.begin(), bodies.F_contact.end(), Vec3::Zero());
     std::fill(bodies.T.begin(), bodies.T.end(), Vec3::Zero());
-    const BodySums sums{bodies.F_contact.data(), bodies.T.data()};
+    const ContactSink sums{bodies.F_contact.data(), bodies.T.data(), nullptr};
     double largest = 0;
     sphereSphereForces(m, bodies, spheres, pairs, 0, pair_count, largest, sums);
     sphereWallForces(m, bodies, spheres, wall_contacts, walls, 0, wall_count, largest, sums);
@@ -269,16 +255,23 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
     return bad;
   }
   // One team for the whole stage: the contact laws of pairs and walls (no barrier between them), one barrier,
-  // then the per-body sums and kicks.
+  // then each member's share of the bodies: their sums, kicks and checks.
+  pairs.touched.resize(members);
+  wall_contacts.touched.resize(members);
   forEachMember(team, members, [&](int t, int nt) {
     double largest = 0;
-    sphereSphereForces(m, bodies, spheres, pairs, shareBegin(pair_count, t, nt), shareBegin(pair_count, t + 1, nt), largest);
+    pairs.touched[t].clear();
+    wall_contacts.touched[t].clear();
+    sphereSphereForces(m, bodies, spheres, pairs, shareBegin(pair_count, t, nt), shareBegin(pair_count, t + 1, nt),
+                       largest, ContactSink{nullptr, nullptr, &pairs.touched[t]});
     sphereWallForces(m, bodies, spheres, wall_contacts, walls, shareBegin(wall_count, t, nt),
-                     shareBegin(wall_count, t + 1, nt), largest);
-    if (nt > 1) team->barrier();
+                     shareBegin(wall_count, t + 1, nt), largest, ContactSink{nullptr, nullptr, &wall_contacts.touched[t]});
+    team->barrier();
+    const int lo = shareBegin(n, t, nt), hi = shareBegin(n, t + 1, nt);
+    sumBodies(bodies, pairs, wall_contacts, nt, lo, hi);
     int bad = n;
-    for (int b = gatherSplit(bodies, t, nt), end = gatherSplit(bodies, t + 1, nt); b < end; ++b) {
-      sumBody(m, bodies, pairs, wall_contacts, b);
+    for (int b = lo; b < hi; ++b) {
+      bodies.F[b] = bodies.F_contact[b] + m.settings.gravity / bodies.inv_mass[b];
       if (kick_dt > 0) {
         kickBody(bodies, b, 0.5 * kick_dt);
         if (bad == n && !finiteBody(bodies, b)) bad = b;
