@@ -133,7 +133,7 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
         continue;
       }
       pairs.touching[p] = 1;
-      const int bi = spheres.body[i], bj = spheres.body[j];
+      const auto [bi, bj] = pairs.bodies[p];
       const double dist = std::sqrt(dist2);
       const Vec3 normal = d / dist;
       const double overlap = ri + rj - dist;

@@ -80,6 +80,16 @@ void buildWallCandidates(const Model& m, double skin, const Spheres& spheres, Wa
 
 }  // namespace
 
+// A sphere's body is a load from anywhere in the sphere array; the force stage reads each pair's in order.
+void preparePairs(const Spheres& spheres, PairContacts& pairs) {
+  const std::size_t n = pairs.size();
+  pairs.bodies.resize(n);
+  for (std::size_t p = 0; p < n; ++p) pairs.bodies[p] = {spheres.body[pairs.first[p]], spheres.body[pairs.list.partner[p]]};
+  pairs.out.resize(n);
+  pairs.torques.resize(n);
+  pairs.touching.assign(n, 1);
+}
+
 // For each body, its contact entries in a fixed order (pairs by index, then walls): a counting sort.
 void buildIncidence(Bodies& bodies, const Spheres& spheres, const PairContacts& pairs,
                     const WallContacts& wall_contacts) {
@@ -168,9 +178,7 @@ void rebuildContactLists(const Model& m, ListSkin& skin, Bodies& bodies, Spheres
   const int rows = spheres.count();
   for (int i = 0; i < rows; ++i)
     for (int p = pairs.list.row_start[i]; p < pairs.list.row_start[i + 1]; ++p) pairs.first[p] = i;
-  pairs.out.resize(pairs.size());
-  pairs.torques.resize(pairs.size());
-  pairs.touching.assign(pairs.size(), 1);
+  preparePairs(spheres, pairs);
 
   buildWallCandidates(m, skin.length, spheres, wall_contacts, walls);
   buildIncidence(bodies, spheres, pairs, wall_contacts);

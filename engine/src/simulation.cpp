@@ -337,9 +337,7 @@ void Simulation::restoreDynamicState(const DynamicState& d) {
   for (int i = 0; i < spheres; ++i) pairs.list.row_start[i + 1] += pairs.list.row_start[i];
   pairs.first = d.pair_sphere_i;
   pairs.history = d.pair_history;
-  pairs.out.assign(pairs.first.size(), ContactOutput{});
-  pairs.torques.assign(pairs.first.size(), ContactTorques{});
-  pairs.touching.assign(pairs.first.size(), 1);
+  preparePairs(s.spheres, pairs);
   WallContacts& wc = s.wall_contacts;
   wc.sphere = d.wall_sphere;
   wc.wall = d.wall_index;

@@ -1,6 +1,7 @@
 #pragma once
 // The hot state of a Simulation in flat arrays, one per field, addressed by index (private to the engine).
 #include <algorithm>
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -151,6 +152,7 @@ struct Spheres {
 struct PairContacts {
   PairList list;                    ///< second sphere of each pair: list.partner[p]; rows by first sphere
   std::vector<int> first;           ///< first sphere of each pair (the row of the compressed list)
+  std::vector<std::array<int, 2>> bodies;  ///< the bodies of each pair's spheres, read with the pair in order
   std::vector<Vec3> history;        ///< tangential displacement (m)
   std::vector<ContactOutput> out;   ///< valid where `touching`
   std::vector<ContactTorques> torques;  ///< valid where `touching`, after a force evaluation on several threads
@@ -251,6 +253,7 @@ bool listsNeedRebuild(const Spheres& spheres, const Walls& walls, double skin); 
 void rebuildContactLists(const Model& model, ListSkin& skin, Bodies& bodies, Spheres& spheres, PairContacts& pairs,
                          WallContacts& wall_contacts, Walls& walls, StepStats& stats);  // wrap periodic bodies,
                                                                 // new candidate lists, history carried over
+void preparePairs(const Spheres& spheres, PairContacts& pairs);  // each pair's bodies; outputs sized, touching unknown
 void buildIncidence(Bodies& bodies, const Spheres& spheres, const PairContacts& pairs,
                     const WallContacts& wall_contacts);  // each body's contacts in a fixed order
 // With the pair damping scope: each contact's share of its body pair's dashpot, from the current overlaps.
