@@ -202,7 +202,7 @@ void sumBodies(Bodies& bodies, const PairContacts& pairs, const WallContacts& wa
   }
   const auto mine = [&](int b) { return static_cast<unsigned>(b - lo) < static_cast<unsigned>(hi - lo); };
   for (int u = 0; u < members; ++u)
-    for (const TouchingContact& c : pairs.touched[u]) {
+    for (const TouchingContact& c : pairs.touched[u].items) {
       const Vec3& force = pairs.out[c.index].force_i;
       if (mine(c.body_i)) {
         bodies.F_contact[c.body_i] += force;
@@ -214,7 +214,7 @@ void sumBodies(Bodies& bodies, const PairContacts& pairs, const WallContacts& wa
       }
     }
   for (int u = 0; u < members; ++u)
-    for (const TouchingContact& c : wall_contacts.touched[u])
+    for (const TouchingContact& c : wall_contacts.touched[u].items)
       if (mine(c.body_i)) {
         bodies.F_contact[c.body_i] += wall_contacts.out[c.index].force_i;
         bodies.T[c.body_i] += wall_contacts.torques[c.index].torque_i;
@@ -260,12 +260,12 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
   wall_contacts.touched.resize(members);
   forEachMember(team, members, [&](int t, int nt) {
     double largest = 0;
-    pairs.touched[t].clear();
-    wall_contacts.touched[t].clear();
+    pairs.touched[t].items.clear();
+    wall_contacts.touched[t].items.clear();
     sphereSphereForces(m, bodies, spheres, pairs, shareBegin(pair_count, t, nt), shareBegin(pair_count, t + 1, nt),
-                       largest, ContactSink{nullptr, nullptr, &pairs.touched[t]});
+                       largest, ContactSink{nullptr, nullptr, &pairs.touched[t].items});
     sphereWallForces(m, bodies, spheres, wall_contacts, walls, shareBegin(wall_count, t, nt),
-                     shareBegin(wall_count, t + 1, nt), largest, ContactSink{nullptr, nullptr, &wall_contacts.touched[t]});
+                     shareBegin(wall_count, t + 1, nt), largest, ContactSink{nullptr, nullptr, &wall_contacts.touched[t].items});
     team->barrier();
     const int lo = shareBegin(n, t, nt), hi = shareBegin(n, t + 1, nt);
     sumBodies(bodies, pairs, wall_contacts, nt, lo, hi);

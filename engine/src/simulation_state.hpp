@@ -23,6 +23,11 @@ struct TouchingContact {
   int body_i, body_j;  ///< body_j unused for walls
 };
 
+/// One team member's touching contacts, on a cache line of its own: members append to theirs at once.
+struct alignas(64) TouchingList {
+  std::vector<TouchingContact> items;
+};
+
 /// The torques of one contact about its bodies' centres, kept only for the per-body sums of several threads
 /// (contact_forces.cpp); one thread adds them into the sums as they are computed.
 struct ContactTorques {
@@ -156,7 +161,7 @@ struct PairContacts {
   std::vector<Vec3> history;        ///< tangential displacement (m)
   std::vector<ContactOutput> out;   ///< valid where `touching`
   std::vector<ContactTorques> torques;  ///< valid where `touching`, after a force evaluation on several threads
-  std::vector<std::vector<TouchingContact>> touched;  ///< per team member, its touching pairs in index order
+  std::vector<TouchingList> touched;  ///< per team member, its touching pairs in index order
   std::vector<unsigned char> touching;  ///< touching at the last force evaluation (1 after a list build: unknown)
   std::vector<double> damping;      ///< dashpot share in its body pair (pair damping scope; pair_damping.cpp)
 
@@ -169,7 +174,7 @@ struct WallContacts {
   std::vector<Vec3> history;        ///< tangential displacement (m)
   std::vector<ContactOutput> out;   ///< valid where `touching`
   std::vector<ContactTorques> torques;  ///< as PairContacts::torques
-  std::vector<std::vector<TouchingContact>> touched;  ///< as PairContacts::touched
+  std::vector<TouchingList> touched;  ///< as PairContacts::touched
   std::vector<unsigned char> touching;  ///< touching at the last force evaluation (1 after a list build: unknown)
   std::vector<double> damping;      ///< dashpot share in its body-wall pair (pair damping scope)
 
