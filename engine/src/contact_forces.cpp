@@ -184,6 +184,7 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
                 bodies.w[b], contacts.history[c], m.wall_pair.damping_per_pair ? contacts.damping[c] : 1.0);
     batch.index[l] = c;
     batch.body_i[l] = b;
+    batch.body_j[l] = -1;  // no second body
     batch.arm_i[l] = arm;
     batch.overlap[l] = overlap;
     if (batch.count == LaneBatch::kSize) batch.flush(m.wall_pair, dt, contacts.out, contacts.torques, contacts.history, false);
