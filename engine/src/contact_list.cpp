@@ -73,20 +73,24 @@ void buildWallCandidates(const Model& m, double skin, const Spheres& spheres, Wa
     if (a < old_sphere.size() && std::int64_t(old_sphere[a]) * wall_count + old_wall[a] == key)
       contacts.history[c] = old_history[a];
   }
-  contacts.out.resize(contacts.size());
-  contacts.torques.resize(contacts.size());
-  contacts.touching.assign(contacts.size(), 1);
+  prepareWallContacts(contacts);
 }
 
 }  // namespace
+
+void prepareWallContacts(WallContacts& contacts) {
+  contacts.out.assign(contacts.size(), ContactOutput{});
+  contacts.torques.assign(contacts.size(), ContactTorques{});
+  contacts.touching.assign(contacts.size(), 1);
+}
 
 // A sphere's body is a load from anywhere in the sphere array; the force stage reads each pair's in order.
 void preparePairs(const Spheres& spheres, PairContacts& pairs) {
   const std::size_t n = pairs.size();
   pairs.bodies.resize(n);
   for (std::size_t p = 0; p < n; ++p) pairs.bodies[p] = {spheres.body[pairs.first[p]], spheres.body[pairs.list.partner[p]]};
-  pairs.out.resize(n);
-  pairs.torques.resize(n);
+  pairs.out.assign(n, ContactOutput{});  // nothing of the last lists' contacts is left to read
+  pairs.torques.assign(n, ContactTorques{});
   pairs.touching.assign(n, 1);
 }
 

@@ -259,6 +259,7 @@ void rebuildContactLists(const Model& model, ListSkin& skin, Bodies& bodies, Sph
                          WallContacts& wall_contacts, Walls& walls, StepStats& stats);  // wrap periodic bodies,
                                                                 // new candidate lists, history carried over
 void preparePairs(const Spheres& spheres, PairContacts& pairs);  // each pair's bodies; outputs sized, touching unknown
+void prepareWallContacts(WallContacts& contacts);  // outputs sized, touching unknown
 void buildIncidence(Bodies& bodies, const Spheres& spheres, const PairContacts& pairs,
                     const WallContacts& wall_contacts);  // each body's contacts in a fixed order
 // With the pair damping scope: each contact's share of its body pair's dashpot, from the current overlaps.
