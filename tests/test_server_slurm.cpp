@@ -1,8 +1,9 @@
 // The Slurm executor against a real one-node Slurm cluster (tests/support/slurm_cluster.hpp): a job submitted
 // through `cubepack serve --executor slurm` streams its progress and ends with the files of a local run; a
-// study runs as job arrays; cancel; a task killed and requeued resumes from its checkpoint and ends bit for
-// bit; a server killed mid-run takes its Slurm job up again instead of submitting it twice; a bad job never
-// reaches sbatch; exit codes 1 (retried once) and 2 (final); a Slurm that cannot be reached gives 503.
+// study runs as job arrays; cancel; a task killed and requeued (by Slurm before the server asks) resumes from
+// its checkpoint once and ends bit for bit; a server killed mid-run takes its Slurm job up again instead of
+// submitting it twice; a bad job never reaches sbatch; exit codes 1 (retried once) and 2 (final); a Slurm
+// that cannot be reached gives 503.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -212,9 +213,25 @@ TEST_F(ServerSlurm, CancelOfARunningJobScancelsIt) {
   EXPECT_FALSE(fs::exists(shared() / "jobs" / id / "checkpoint.h5")) << "nothing to resume, as a local cancel";
 }
 
+/// A folder whose `scontrol` is Slurm's, except that `scontrol requeue` finds its job requeued already, as when
+/// Slurm requeues a task after its node failed between two polls of the server: the job is put back in the
+/// queue first, then the server's own request (refused by Slurm, the job waiting again) goes through.
+fs::path scontrolRequeuedFirst(const fs::path& dir) {
+  fs::create_directories(dir);
+  const fs::path path = dir / "scontrol";
+  std::ofstream(path) << "#!/bin/sh\n"
+                         "if [ \"$1\" = requeue ]; then /usr/bin/scontrol requeue \"$2\" >/dev/null 2>&1; fi\n"
+                         "exec /usr/bin/scontrol \"$@\"\n";
+  fs::permissions(path, fs::perms::owner_all);
+  return dir;
+}
+
 // Two whole runs of a 20-cycle job (on the cluster, killed and resumed, and here): Release only.
-TEST_F(ServerSlurm, TaskKilledAndRequeuedResumesFromItsCheckpointAndEndsBitForBitSlow) {
+TEST_F(ServerSlurm, TaskKilledAndRequeuedResumesFromItsCheckpointOnceAndEndsBitForBitSlow) {
+  const std::string path = std::getenv("PATH") ? std::getenv("PATH") : "/usr/bin:/bin";
+  ::setenv("PATH", (scontrolRequeuedFirst(work_ / "requeued-first").string() + ":" + path).c_str(), 1);
   auto c = startServer().client();
+  ::setenv("PATH", path.c_str(), 1);
   json job = smallJob();
   job["name"] = "killed";
   job["vibration"]["cycles"] = 20;
@@ -224,8 +241,8 @@ TEST_F(ServerSlurm, TaskKilledAndRequeuedResumesFromItsCheckpointAndEndsBitForBi
   const json running = waitRunning(c, id, true);
   ASSERT_EQ(running["status"], "running") << running.dump(2);
   const std::string slurm = running["slurm_job"];
-  // The job's processes (the batch shell and cubepack) die at once, as when its node fails; then the job goes
-  // back to Slurm's queue.
+  // The job's processes (the batch shell and cubepack) die at once, as when its node fails; the server finds
+  // the task stopped and asks for its requeue, which Slurm has done already.
   std::istringstream shells(test_support::SlurmCluster::run("scontrol listpids " + slurm + " | awk 'NR>1 {print $1}'"));
   std::vector<pid_t> pids;
   for (pid_t pid = 0; shells >> pid;) {
@@ -239,17 +256,15 @@ TEST_F(ServerSlurm, TaskKilledAndRequeuedResumesFromItsCheckpointAndEndsBitForBi
     if (name.rfind("bash", 0) == 0 || name.rfind("cubepack", 0) == 0) killed += ::kill(pid, SIGKILL) == 0;
   }
   ASSERT_GE(killed, 2) << "the batch shell and cubepack";
-  for (int i = 0; i < 100; ++i) {
-    const std::string state = test_support::SlurmCluster::run("squeue --noheader --array --states=all --format=%T --job " + slurm);
-    if (state.find("RUNNING") == std::string::npos) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  }
-  test_support::SlurmCluster::run("scontrol requeue " + slurm + " 2>/dev/null");
   const json done = waitForStatus(c, id, {"done", "failed", "cancelled"}, 240);
   ASSERT_EQ(done["status"], "done") << done.dump(2) << readText(server_->logPath());
   EXPECT_EQ(done["slurm_job"], slurm) << "requeued, not submitted again";
+  EXPECT_EQ(scriptCount(), 1u) << "one sbatch for the job";
+  bool refused = false;
+  for (const auto& line : server_->logLines()) refused = refused || line.contains("requeue_refused");
+  EXPECT_TRUE(refused) << "the server's requeue found the job queued again" << readText(server_->logPath());
   const std::string attempts = readText(shared() / "jobs" / id / "slurm-exit.txt");
-  EXPECT_GE(countLines(attempts, "started"), 2u) << attempts;
+  EXPECT_EQ(countLines(attempts, "started"), 2u) << attempts;
   EXPECT_NE(readText(shared() / "jobs" / id / "slurm.log").find("resuming from checkpoint.h5"), std::string::npos)
       << readText(shared() / "jobs" / id / "slurm.log");
   expectSameRun(shared() / "jobs" / id, localRun(job, "local"));

@@ -238,9 +238,15 @@ void SlurmExecutor::again(const std::string& id, Tracked& job, const std::string
     log_.write("job", {{"id", id}, {"status", "requeued"}, {"slurm_job", job.slurm_id}, {"why", why}});
     return;
   } catch (const cluster::SlurmError& e) {
-    // Slurm forgets a job some minutes after its end (MinJobAge): a new submission runs the same script.
     log_.write("job", {{"id", id}, {"slurm_job", job.slurm_id}, {"requeue_refused", e.what()}});
+    // Refused because it is queued again already (requeued by Slurm after a node failure, or by an
+    // administrator, since the last poll): it runs again under its own id, and a second submission would run
+    // the same task twice in one folder.
+    const auto now = slurm_.jobs();
+    const auto found = now.find(job.slurm_id);
+    if (found != now.end() && cluster::isActiveState(found->second.state)) return;
   }
+  // Slurm forgets a job some minutes after its end (MinJobAge): a new submission runs the same script.
   const auto record = store_.find(id);
   if (!record) return;
   cluster::BatchTask task{settings_.jobs_dir / id, record->study && record->study->isPour(), std::nullopt};
