@@ -38,13 +38,16 @@ endif()
 # stays on for every layer they test (and is linked in), makes the GoogleTest and nlohmann-json templates in each test
 # file compile about four times slower, and the tests' own arithmetic is not what the sanitizer build is for. And
 # without optimisation: a test file compiles in about 60 % of the time it takes at -O1 (the server's API test, without
-# the precompiled header: 23 s against 38 s), and a test's running time is spent in the libraries, which keep -O1.
+# the precompiled header: 23 s against 38 s), and most tests' running time is spent in the libraries, which keep -O1.
 if(CUBEPACK_SANITIZE)
   get_directory_property(CUBEPACK_TEST_DIRECTORY_OPTIONS COMPILE_OPTIONS)
   list(TRANSFORM CUBEPACK_TEST_DIRECTORY_OPTIONS REPLACE "^-fsanitize=address,undefined$" "-fsanitize=address")
   list(REMOVE_ITEM CUBEPACK_TEST_DIRECTORY_OPTIONS -fno-sanitize-recover=undefined)
   list(APPEND CUBEPACK_TEST_DIRECTORY_OPTIONS -O0)
   set_directory_properties(PROPERTIES COMPILE_OPTIONS "${CUBEPACK_TEST_DIRECTORY_OPTIONS}")
+  # Except where the test's own code does the computing: the brute-force contact search at every step, the
+  # order parameters of many random beds (at -O0 they take 3 and 1.5 times as long as at -O1).
+  set_source_files_properties(test_contact_lists.cpp test_analysis_random.cpp PROPERTIES COMPILE_OPTIONS -O1)
 endif()
 
 # In the Release build the tests' own code is compiled at -O1: it mostly calls the libraries (at -O3), and -O1

@@ -267,7 +267,8 @@ TEST_F(PackingCli, AnalyzeOfAMissingFileExits1NamingIt) {
 }
 
 TEST_F(PackingCli, CylinderJobRunsToTheEnd) {
-  json job = smallJob(40, 3);
+  json job = smallJob(20, 1);
+  job["particle"]["spheres_per_edge"] = 2;  // coarse cubes: any bed will do
   job["container"] = {{"type", "cylinder"}, {"diameter", 0.05}};
   write("job.json", job);
   const auto o = cubepack("run job.json --out out");
@@ -275,7 +276,7 @@ TEST_F(PackingCli, CylinderJobRunsToTheEnd) {
   EXPECT_EQ(phasesOf(readText(dir_ / "out" / "series.csv")),
             (std::vector<std::string>{"pour", "vibrate", "relax", "done"}));
   const cubepack::ResultFile result = cubepack::readResultFile(dir_ / "out" / "result.h5");
-  ASSERT_EQ(result.snapshot.bodyCount(), 40);
+  ASSERT_EQ(result.snapshot.bodyCount(), 20);
   // Every cube stays inside the cylinder (its centre at least a/2 from the wall, less a little overlap).
   for (const auto& x : result.snapshot.position) {
     EXPECT_LT(std::hypot(x.x(), x.y()), 0.025 - 0.0045) << x.transpose();
@@ -285,7 +286,8 @@ TEST_F(PackingCli, CylinderJobRunsToTheEnd) {
 }
 
 TEST_F(PackingCli, PeriodicJobRunsToTheEnd) {
-  json job = smallJob(40, 3);
+  json job = smallJob(20, 1);
+  job["particle"]["spheres_per_edge"] = 2;
   job["container"] = {{"type", "periodic"}, {"width", 0.05}, {"depth", 0.05}};
   write("job.json", job);
   const auto o = cubepack("run job.json --out out");
@@ -293,7 +295,7 @@ TEST_F(PackingCli, PeriodicJobRunsToTheEnd) {
   EXPECT_EQ(phasesOf(readText(dir_ / "out" / "series.csv")),
             (std::vector<std::string>{"pour", "vibrate", "relax", "done"}));
   const cubepack::ResultFile result = cubepack::readResultFile(dir_ / "out" / "result.h5");
-  ASSERT_EQ(result.snapshot.bodyCount(), 40);
+  ASSERT_EQ(result.snapshot.bodyCount(), 20);
   for (const auto& x : result.snapshot.position) EXPECT_GT(x.z(), 0.0045) << x.transpose();
   EXPECT_EQ(json::parse(readText(dir_ / "out" / "job.json"))["container"]["type"], "periodic");
 }

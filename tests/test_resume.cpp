@@ -216,15 +216,17 @@ TEST_F(Resume, FolderWithoutCheckpointIsRefused) {
 
 TEST_F(Resume, EditedJobIsRefused) {
   // A finished job with checkpoints on the way, then its job.json edited: the checkpoint belongs to another job.
+  // Any finished job will do: a small bed of coarse cubes, one cycle.
   json job = smallJob();
-  job["vibration"]["cycles"] = 2;
-  job["output"]["checkpoint_every"] = 0.05;
+  job["particle"] = {{"count", 20}, {"spheres_per_edge", 2}};
+  job["vibration"]["cycles"] = 1;
+  job["output"]["checkpoint_every"] = 0.02;
   const auto e = dir_ / "e";
   const auto run = cubepack({"run", write("job-e.json", job).string(), "--out", e.string()}, "e");
   ASSERT_EQ(run.code, 0) << run.err;
   ASSERT_TRUE(fs::exists(e / "checkpoint.h5"));
   json written = json::parse(readText(e / "job.json"));
-  written["vibration"]["cycles"] = 3;
+  written["vibration"]["cycles"] = 2;
   std::ofstream(e / "job.json") << written.dump(2);
   const std::string series_before = readText(e / "series.csv");
 

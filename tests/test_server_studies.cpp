@@ -65,7 +65,8 @@ class ServerStudies : public ::testing::Test {
 };
 
 TEST_F(ServerStudies, TwoMemberStudyStreamsItsMembersServesItsFilesAndEndsWithTheCliTables) {
-  const json study = twoMemberStudy();
+  json study = twoMemberStudy();
+  study["base"]["particle"]["count"] = 20;  // run twice (here and by the CLI): the smallest bed that is a bed
   const std::string reference = cliMembersTable(study);
 
   ServerProcess server(work_ / "data", {"--workers", "2"});
