@@ -9,14 +9,52 @@
 
 namespace cubepack {
 
-void buildPairList(const std::vector<Vec3>& position, const std::vector<double>& radius,
-                   const std::vector<int>& owner, double skin, int threads, PairList& out,
-                   const Periodicity& periodicity) {
-  const int n = static_cast<int>(position.size());
-  out.row_start.assign(n + 1, 0);
-  out.partner.clear();
-  if (n == 0) return;
+namespace {
 
+using CellKey = std::array<std::int64_t, 3>;  // (z, y, x): sorts like the dense array's index
+
+/// The spheres binned in cells at least as wide as the longest pair distance, so that partners lie in the 27
+/// cells around a sphere. A compact cloud is binned in a dense array of cells; a sparse one (a few far-flung
+/// spheres) would need a huge array, so its occupied cells are sorted instead and found by binary search.
+/// Either way the cells are numbered in key order ("slots": every cell of the dense array, or the occupied
+/// cells), slot q holding the spheres sorted[cell_start[q]] .. sorted[cell_start[q+1]-1] in index order.
+struct CellGrid {
+  std::int64_t dims[3] = {1, 1, 1};
+  bool periodic[3] = {false, false, false};
+  bool dense = true;
+  std::vector<int> cell_start;
+  std::vector<CellKey> occupied;  ///< sparse mode: the key of each slot
+  std::vector<int> sorted;        ///< sphere indices in cell order
+  // The spheres' positions, radii and owners in cell order, so that the search reads each cell's spheres from
+  // one contiguous stretch; and along x the (up to) three neighbouring cells of a row of the dense array are
+  // one stretch too.
+  std::vector<Vec3> pos;
+  std::vector<double> radius;
+  std::vector<int> owner;
+
+  std::int64_t slots() const { return static_cast<std::int64_t>(cell_start.size()) - 1; }
+  std::int64_t denseIndex(const CellKey& key) const { return (key[0] * dims[1] + key[1]) * dims[0] + key[2]; }
+  CellKey keyOfSlot(std::int64_t q) const {
+    if (!dense) return occupied[q];
+    return CellKey{q / (dims[0] * dims[1]), q / dims[0] % dims[1], q % dims[0]};
+  }
+  /// The stretch of cell order holding a cell's spheres (empty if it has none).
+  std::pair<int, int> cellSpan(const CellKey& key) const {
+    if (dense) {
+      const std::int64_t c = denseIndex(key);
+      return {cell_start[c], cell_start[c + 1]};
+    }
+    const auto it = std::lower_bound(occupied.begin(), occupied.end(), key);
+    if (it == occupied.end() || *it != key) return {0, 0};
+    const std::size_t c = it - occupied.begin();
+    return {cell_start[c], cell_start[c + 1]};
+  }
+};
+
+CellGrid binSpheres(const std::vector<Vec3>& position, const std::vector<double>& radius,
+                    const std::vector<int>& owner, double skin, const Periodicity& periodicity) {
+  const int n = static_cast<int>(position.size());
+  CellGrid grid;
   // Along periodic axes positions are binned wrapped into the period.
   auto wrapped = [&](const Vec3& p) {
     Vec3 w = p;
@@ -41,137 +79,178 @@ void buildPairList(const std::vector<Vec3>& position, const std::vector<double>&
       lo[k] = periodicity.lo[k];
       hi[k] = periodicity.lo[k] + periodicity.length[k];
     }
-  // Cells at least as wide as the longest pair distance, so partners lie in the 27 cells around a sphere;
-  // along a periodic axis the cells tile the period exactly. A compact cloud is binned in a dense array of
-  // cells; a sparse one (a few far-flung spheres) would need a huge array, so its occupied cells are sorted
-  // instead and found by binary search.
+  // Along a periodic axis the cells tile the period exactly.
   const double cell = std::max(2 * r_max + skin, 1e-12);
   const Vec3 extent = hi - lo;
-  std::int64_t dims[3];
   Vec3 width;
   double cells_needed = 1;
   for (int k = 0; k < 3; ++k) {
+    grid.periodic[k] = periodicity.periodic[k];
     const double count = periodicity.periodic[k] ? std::max(1.0, std::floor(extent[k] / cell)) : std::floor(extent[k] / cell) + 1;
     cells_needed *= count;
-    dims[k] = static_cast<std::int64_t>(std::min(count, 4e18));
-    width[k] = periodicity.periodic[k] ? extent[k] / dims[k] : cell;
+    grid.dims[k] = static_cast<std::int64_t>(std::min(count, 4e18));
+    width[k] = periodicity.periodic[k] ? extent[k] / grid.dims[k] : cell;
   }
-  const bool dense = cells_needed <= 4.0 * n + 64;
+  grid.dense = cells_needed <= 4.0 * n + 64;
   auto cellCoord = [&](const Vec3& p, int k) {
-    const double c = std::clamp(std::floor((p[k] - lo[k]) / width[k]), 0.0, double(dims[k] - 1));
+    const double c = std::clamp(std::floor((p[k] - lo[k]) / width[k]), 0.0, double(grid.dims[k] - 1));
     return static_cast<std::int64_t>(c);
   };
-  using CellKey = std::array<std::int64_t, 3>;  // (z, y, x): sorts like the dense array's index
   auto keyOf = [&](const Vec3& p) { return CellKey{cellCoord(p, 2), cellCoord(p, 1), cellCoord(p, 0)}; };
 
-  // Spheres grouped by cell, in index order within a cell; `cellSpan(key)` gives the group of a cell.
-  std::vector<int> sorted(n);
-  std::vector<int> cell_start;
-  std::vector<CellKey> occupied;  // sparse mode: the occupied cells in key order
-  if (dense) {
-    const std::int64_t cell_count = dims[0] * dims[1] * dims[2];
+  grid.sorted.resize(n);
+  if (grid.dense) {
+    const std::int64_t cell_count = grid.dims[0] * grid.dims[1] * grid.dims[2];
     std::vector<std::int64_t> cell_of(n);
-    cell_start.assign(cell_count + 1, 0);
+    grid.cell_start.assign(cell_count + 1, 0);
     for (int i = 0; i < n; ++i) {
-      const CellKey key = keyOf(binned[i]);
-      cell_of[i] = (key[0] * dims[1] + key[1]) * dims[0] + key[2];
-      ++cell_start[cell_of[i] + 1];
+      cell_of[i] = grid.denseIndex(keyOf(binned[i]));
+      ++grid.cell_start[cell_of[i] + 1];
     }
-    for (std::int64_t c = 0; c < cell_count; ++c) cell_start[c + 1] += cell_start[c];
-    std::vector<int> fill(cell_start.begin(), cell_start.end() - 1);
-    for (int i = 0; i < n; ++i) sorted[fill[cell_of[i]]++] = i;
+    for (std::int64_t c = 0; c < cell_count; ++c) grid.cell_start[c + 1] += grid.cell_start[c];
+    std::vector<int> fill(grid.cell_start.begin(), grid.cell_start.end() - 1);
+    for (int i = 0; i < n; ++i) grid.sorted[fill[cell_of[i]]++] = i;
   } else {
     std::vector<std::pair<CellKey, int>> keyed(n);
     for (int i = 0; i < n; ++i) keyed[i] = {keyOf(binned[i]), i};
     std::sort(keyed.begin(), keyed.end());
     for (int i = 0; i < n; ++i) {
-      sorted[i] = keyed[i].second;
+      grid.sorted[i] = keyed[i].second;
       if (i == 0 || keyed[i].first != keyed[i - 1].first) {
-        occupied.push_back(keyed[i].first);
-        cell_start.push_back(i);
+        grid.occupied.push_back(keyed[i].first);
+        grid.cell_start.push_back(i);
       }
     }
-    cell_start.push_back(n);
+    grid.cell_start.push_back(n);
   }
-  auto cellSpan = [&](const CellKey& key) -> std::pair<int, int> {
-    if (dense) {
-      const std::int64_t c = (key[0] * dims[1] + key[1]) * dims[0] + key[2];
-      return {cell_start[c], cell_start[c + 1]};
-    }
-    const auto it = std::lower_bound(occupied.begin(), occupied.end(), key);
-    if (it == occupied.end() || *it != key) return {0, 0};
-    const std::size_t c = it - occupied.begin();
-    return {cell_start[c], cell_start[c + 1]};
-  };
-
-  // The spheres' positions, radii and owners in cell order, so that the search reads each cell's spheres from
-  // one contiguous stretch; and along x the (up to) three neighbouring cells of a row of the dense array are
-  // one stretch too.
-  std::vector<Vec3> cell_pos(n);
-  std::vector<double> cell_radius(n);
-  std::vector<int> cell_owner(n);
+  grid.pos.resize(n);
+  grid.radius.resize(n);
+  grid.owner.resize(n);
   for (int s = 0; s < n; ++s) {
-    cell_pos[s] = position[sorted[s]];
-    cell_radius[s] = radius[sorted[s]];
-    cell_owner[s] = owner[sorted[s]];
+    grid.pos[s] = position[grid.sorted[s]];
+    grid.radius[s] = radius[grid.sorted[s]];
+    grid.owner[s] = owner[grid.sorted[s]];
   }
+  return grid;
+}
 
-  // Each thread takes a contiguous block of rows; the blocks are joined in row order, so the list is the
-  // same for any thread count.
+/// The cells around a cell (up to 26, wrapped along periodic axes, each once) that come after it in key
+/// order, as stretches of cell order. Neighbourhood is symmetric, so each pair of neighbouring cells is
+/// visited once, from the first of the two.
+void laterNeighbourSpans(const CellGrid& grid, const CellKey& key, std::vector<std::pair<int, int>>& spans) {
+  std::array<std::int64_t, 3> range[3];
+  int size[3];
+  for (int k = 0; k < 3; ++k) {  // range[k] in (x, y, z) order; the key is (z, y, x)
+    size[k] = 0;
+    const std::int64_t c = key[2 - k];
+    for (std::int64_t d = -1; d <= 1; ++d) {
+      std::int64_t m = c + d;
+      if (grid.periodic[k])
+        m = (m + grid.dims[k]) % grid.dims[k];
+      else if (m < 0 || m >= grid.dims[k])
+        continue;
+      if (std::find(range[k].begin(), range[k].begin() + size[k], m) == range[k].begin() + size[k]) range[k][size[k]++] = m;
+    }
+  }
+  spans.clear();
+  for (int iz = 0; iz < size[2]; ++iz)
+    for (int iy = 0; iy < size[1]; ++iy) {
+      const std::int64_t z = range[2][iz], y = range[1][iy];
+      if (z < key[0] || (z == key[0] && y < key[1])) continue;  // a whole row before the cell
+      const bool same_row = z == key[0] && y == key[1];
+      std::int64_t x_lo = INT64_MAX, x_hi = -1;
+      int kept = 0;
+      for (int ix = 0; ix < size[0]; ++ix)
+        if (!same_row || range[0][ix] > key[2]) {
+          x_lo = std::min(x_lo, range[0][ix]);
+          x_hi = std::max(x_hi, range[0][ix]);
+          ++kept;
+        }
+      if (kept == 0) continue;
+      // Consecutive x cells of a dense row are one span of the cell order.
+      if (grid.dense && x_hi - x_lo == kept - 1) {
+        spans.push_back({grid.cellSpan(CellKey{z, y, x_lo}).first, grid.cellSpan(CellKey{z, y, x_hi}).second});
+        continue;
+      }
+      for (int ix = 0; ix < size[0]; ++ix)
+        if (!same_row || range[0][ix] > key[2]) spans.push_back(grid.cellSpan(CellKey{z, y, range[0][ix]}));
+    }
+}
+
+struct Pair {
+  int i, j;  ///< i < j
+};
+
+/// The pairs of different owners within reach among the spheres of slots [slot_begin, slot_end) and their later
+/// neighbour cells; each pair is found once.
+void findPairs(const CellGrid& grid, std::int64_t slot_begin, std::int64_t slot_end, double skin,
+               const Periodicity& periodicity, std::vector<Pair>& found) {
+  std::vector<std::pair<int, int>> spans;
+  auto test = [&](int a, int s, const Vec3& pos_a, double radius_a) {
+    const double reach = radius_a + grid.radius[s] + skin;
+    if (periodicity.minimumImage(grid.pos[s] - pos_a).squaredNorm() < reach * reach) {
+      const int i = grid.sorted[a], j = grid.sorted[s];
+      found.push_back(i < j ? Pair{i, j} : Pair{j, i});
+    }
+  };
+  for (std::int64_t q = slot_begin; q < slot_end; ++q) {
+    const int first = grid.cell_start[q], last = grid.cell_start[q + 1];
+    if (first == last) continue;
+    laterNeighbourSpans(grid, grid.keyOfSlot(q), spans);
+    for (int a = first; a < last; ++a) {
+      const Vec3 pos_a = grid.pos[a];
+      const double radius_a = grid.radius[a];
+      const int owner_a = grid.owner[a];
+      for (int s = a + 1; s < last; ++s)
+        if (grid.owner[s] != owner_a) test(a, s, pos_a, radius_a);
+      for (const auto& [span_first, span_last] : spans)
+        for (int s = span_first; s < span_last; ++s)
+          if (grid.owner[s] != owner_a) test(a, s, pos_a, radius_a);
+    }
+  }
+}
+
+/// The pairs as rows of ascending partners: a counting sort by the first sphere, then each (short) row sorted.
+void assembleRows(int n, const std::vector<std::vector<Pair>>& blocks, PairList& out) {
+  for (const auto& block : blocks)
+    for (const Pair& p : block) ++out.row_start[p.i + 1];
+  for (int i = 0; i < n; ++i) out.row_start[i + 1] += out.row_start[i];
+  out.partner.resize(out.row_start[n]);
+  std::vector<int> fill(out.row_start.begin(), out.row_start.end() - 1);
+  for (const auto& block : blocks)
+    for (const Pair& p : block) out.partner[fill[p.i]++] = p.j;
+  for (int i = 0; i < n; ++i)
+    if (out.row_start[i + 1] - out.row_start[i] > 1)
+      std::sort(out.partner.begin() + out.row_start[i], out.partner.begin() + out.row_start[i + 1]);
+}
+
+}  // namespace
+
+void buildPairList(const std::vector<Vec3>& position, const std::vector<double>& radius,
+                   const std::vector<int>& owner, double skin, int threads, PairList& out,
+                   const Periodicity& periodicity) {
+  const int n = static_cast<int>(position.size());
+  out.row_start.assign(n + 1, 0);
+  out.partner.clear();
+  if (n == 0) return;
+  const CellGrid grid = binSpheres(position, radius, owner, skin, periodicity);
+
+  // Each thread takes a contiguous block of cells holding about n / nt spheres. Which pairs there are does not
+  // depend on the blocks, and the rows are sorted, so the list is the same for any thread count.
   // Small lists are built on one thread: starting threads would cost more than the work.
   const int nt = n < 4096 ? 1 : std::max(1, threads > 0 ? threads : omp_get_max_threads());
-  std::vector<std::vector<int>> block_partners(nt);
+  std::vector<std::vector<Pair>> blocks(nt);
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
-    const int begin = static_cast<int>(std::int64_t(n) * t / nt), end = static_cast<int>(std::int64_t(n) * (t + 1) / nt);
-    std::vector<int>& mine = block_partners[t];
-    std::vector<std::int64_t> range[3];
-    std::vector<std::pair<int, int>> spans;
-    for (int i = begin; i < end; ++i) {
-      const std::size_t row_begin = mine.size();
-      const Vec3& p = binned[i];
-      // The (up to) 27 cells around sphere i, wrapped along periodic axes, each once.
-      for (int k = 0; k < 3; ++k) {
-        range[k].clear();
-        const std::int64_t c = cellCoord(p, k);
-        for (std::int64_t d = -1; d <= 1; ++d) {
-          std::int64_t m = c + d;
-          if (periodicity.periodic[k])
-            m = (m + dims[k]) % dims[k];
-          else if (m < 0 || m >= dims[k])
-            continue;
-          if (std::find(range[k].begin(), range[k].end(), m) == range[k].end()) range[k].push_back(m);
-        }
-      }
-      // Consecutive x cells of a dense row are one span of the cell order.
-      const bool x_consecutive = dense && range[0].back() - range[0].front() == std::int64_t(range[0].size()) - 1;
-      spans.clear();
-      for (std::int64_t z : range[2])
-        for (std::int64_t y : range[1]) {
-          if (x_consecutive) {
-            spans.push_back({cellSpan(CellKey{z, y, range[0].front()}).first, cellSpan(CellKey{z, y, range[0].back()}).second});
-            continue;
-          }
-          for (std::int64_t x : range[0]) spans.push_back(cellSpan(CellKey{z, y, x}));
-        }
-      const Vec3 pos_i = position[i];
-      const double radius_i = radius[i];
-      const int owner_i = owner[i];
-      for (const auto& [first, last] : spans)
-        for (int s = first; s < last; ++s) {
-          const int j = sorted[s];
-          if (j <= i || cell_owner[s] == owner_i) continue;
-          const double reach = radius_i + cell_radius[s] + skin;
-          if (periodicity.minimumImage(cell_pos[s] - pos_i).squaredNorm() < reach * reach) mine.push_back(j);
-        }
-      std::sort(mine.begin() + row_begin, mine.end());
-      out.row_start[i + 1] = static_cast<int>(mine.size() - row_begin);
-    }
+    auto slotOfSphere = [&](std::int64_t s) {
+      return std::lower_bound(grid.cell_start.begin(), grid.cell_start.end() - 1, static_cast<int>(s)) - grid.cell_start.begin();
+    };
+    const std::int64_t slot_begin = t == 0 ? 0 : slotOfSphere(std::int64_t(n) * t / nt);
+    const std::int64_t slot_end = t == nt - 1 ? grid.slots() : slotOfSphere(std::int64_t(n) * (t + 1) / nt);
+    findPairs(grid, slot_begin, slot_end, skin, periodicity, blocks[t]);
   }
-  for (int i = 0; i < n; ++i) out.row_start[i + 1] += out.row_start[i];
-  out.partner.reserve(out.row_start[n]);
-  for (const auto& block : block_partners) out.partner.insert(out.partner.end(), block.begin(), block.end());
+  assembleRows(n, blocks, out);
 }
 
 }  // namespace cubepack
