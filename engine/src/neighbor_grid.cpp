@@ -34,6 +34,11 @@ struct CellGrid {
 
   std::int64_t slots() const { return static_cast<std::int64_t>(cell_start.size()) - 1; }
   std::int64_t denseIndex(const CellKey& key) const { return (key[0] * dims[1] + key[1]) * dims[0] + key[2]; }
+  /// A cell of the dense array with all 26 neighbours inside it.
+  bool isInterior(const CellKey& key) const {
+    return dense && key[0] >= 1 && key[0] + 1 < dims[2] && key[1] >= 1 && key[1] + 1 < dims[1] && key[2] >= 1 &&
+           key[2] + 1 < dims[0];
+  }
   CellKey keyOfSlot(std::int64_t q) const {
     if (!dense) return occupied[q];
     return CellKey{q / (dims[0] * dims[1]), q / dims[0] % dims[1], q % dims[0]};
@@ -177,18 +182,31 @@ void laterNeighbourSpans(const CellGrid& grid, const CellKey& key, std::vector<s
     }
 }
 
+/// laterNeighbourSpans of a cell inside the dense array (no wrapping, no edge), by its index: the 13 cells
+/// are the next cell of its row, three of the next row and three of each of three rows of the next layer.
+void interiorLaterSpans(const CellGrid& grid, std::int64_t q, std::vector<std::pair<int, int>>& spans) {
+  const std::int64_t row = grid.dims[0], layer = grid.dims[0] * grid.dims[1];
+  spans.clear();
+  spans.push_back({grid.cell_start[q + 1], grid.cell_start[q + 2]});
+  for (const std::int64_t first : {q + row - 1, q + layer - row - 1, q + layer - 1, q + layer + row - 1})
+    spans.push_back({grid.cell_start[first], grid.cell_start[first + 3]});
+}
+
 struct Pair {
   int i, j;  ///< i < j
 };
 
 /// The pairs of different owners within reach among the spheres of slots [slot_begin, slot_end) and their later
-/// neighbour cells; each pair is found once.
+/// neighbour cells; each pair is found once. Without periodic axes the minimum image is the separation itself,
+/// and is not worked out (kPeriodic false).
+template <bool kPeriodic>
 void findPairs(const CellGrid& grid, std::int64_t slot_begin, std::int64_t slot_end, double skin,
                const Periodicity& periodicity, std::vector<Pair>& found) {
   std::vector<std::pair<int, int>> spans;
   auto test = [&](int a, int s, const Vec3& pos_a, double radius_a) {
     const double reach = radius_a + grid.radius[s] + skin;
-    if (periodicity.minimumImage(grid.pos[s] - pos_a).squaredNorm() < reach * reach) {
+    const Vec3 d = grid.pos[s] - pos_a;
+    if ((kPeriodic ? periodicity.minimumImage(d) : d).squaredNorm() < reach * reach) {
       const int i = grid.sorted[a], j = grid.sorted[s];
       found.push_back(i < j ? Pair{i, j} : Pair{j, i});
     }
@@ -196,7 +214,11 @@ void findPairs(const CellGrid& grid, std::int64_t slot_begin, std::int64_t slot_
   for (std::int64_t q = slot_begin; q < slot_end; ++q) {
     const int first = grid.cell_start[q], last = grid.cell_start[q + 1];
     if (first == last) continue;
-    laterNeighbourSpans(grid, grid.keyOfSlot(q), spans);
+    const CellKey key = grid.keyOfSlot(q);
+    if (grid.isInterior(key))
+      interiorLaterSpans(grid, q, spans);
+    else
+      laterNeighbourSpans(grid, key, spans);
     for (int a = first; a < last; ++a) {
       const Vec3 pos_a = grid.pos[a];
       const double radius_a = grid.radius[a];
@@ -248,7 +270,10 @@ void buildPairList(const std::vector<Vec3>& position, const std::vector<double>&
     };
     const std::int64_t slot_begin = t == 0 ? 0 : slotOfSphere(std::int64_t(n) * t / nt);
     const std::int64_t slot_end = t == nt - 1 ? grid.slots() : slotOfSphere(std::int64_t(n) * (t + 1) / nt);
-    findPairs(grid, slot_begin, slot_end, skin, periodicity, blocks[t]);
+    if (periodicity.any())
+      findPairs<true>(grid, slot_begin, slot_end, skin, periodicity, blocks[t]);
+    else
+      findPairs<false>(grid, slot_begin, slot_end, skin, periodicity, blocks[t]);
   }
   assembleRows(n, blocks, out);
 }
