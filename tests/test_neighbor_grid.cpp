@@ -146,5 +146,29 @@ TEST(NeighborGrid, MatchesBruteForceAcrossPeriodicBoundaries) {
     }
 }
 
+TEST(NeighborGrid, SeveralThreadsMatchBruteForce) {
+  // Clouds large enough to be split between threads (the lists of the cases above are built on one), the
+  // blocks' edges falling anywhere in the grid: equal and unequal radii, with and without periodic axes.
+  for (bool equal_radii : {false, true})
+    for (bool periodic : {false, true}) {
+      SCOPED_TRACE(testing::Message() << "equal radii " << equal_radii << ", periodic " << periodic);
+      Cloud c = makeCloud(Layout::Uniform, 6000, 21 + equal_radii);
+      if (equal_radii) c.radius.assign(c.radius.size(), 1e-3);
+      Periodicity periodicity;
+      if (periodic) {
+        periodicity.periodic[0] = periodicity.periodic[2] = true;
+        periodicity.lo = Vec3::Zero();
+        periodicity.length = Vec3::Constant(2.2e-3 * std::cbrt(6000.0));
+      }
+      const PairList want = bruteForce(c, periodicity);
+      for (int threads : {1, 2, 3}) {
+        PairList got;
+        buildPairList(c.position, c.radius, c.owner, c.skin, threads, got, periodicity);
+        expectSameList(got, want, "threads vs brute force");
+      }
+      EXPECT_GT(want.size(), std::size_t(6000));
+    }
+}
+
 }  // namespace
 }  // namespace cubepack
