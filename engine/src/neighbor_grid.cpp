@@ -31,6 +31,7 @@ struct CellGrid {
   std::vector<Vec3> pos;
   std::vector<double> radius;
   std::vector<int> owner;
+  std::vector<int> run_end;  ///< the first place after each in cell order that holds another owner's sphere
 
   std::int64_t slots() const { return static_cast<std::int64_t>(cell_start.size()) - 1; }
   std::int64_t denseIndex(const CellKey& key) const { return (key[0] * dims[1] + key[1]) * dims[0] + key[2]; }
@@ -136,6 +137,9 @@ CellGrid binSpheres(const std::vector<Vec3>& position, const std::vector<double>
     grid.radius[s] = radius[grid.sorted[s]];
     grid.owner[s] = owner[grid.sorted[s]];
   }
+  grid.run_end.resize(n);
+  grid.run_end[n - 1] = n;
+  for (int s = n - 2; s >= 0; --s) grid.run_end[s] = grid.owner[s + 1] == grid.owner[s] ? grid.run_end[s + 1] : s + 1;
   return grid;
 }
 
@@ -223,11 +227,17 @@ void findPairs(const CellGrid& grid, std::int64_t slot_begin, std::int64_t slot_
       const Vec3 pos_a = grid.pos[a];
       const double radius_a = grid.radius[a];
       const int owner_a = grid.owner[a];
-      for (int s = a + 1; s < last; ++s)
-        if (grid.owner[s] != owner_a) test(a, s, pos_a, radius_a);
-      for (const auto& [span_first, span_last] : spans)
-        for (int s = span_first; s < span_last; ++s)
-          if (grid.owner[s] != owner_a) test(a, s, pos_a, radius_a);
+      auto testSpan = [&](int span_first, int span_last) {
+        for (int s = span_first; s < span_last;)
+          if (grid.owner[s] == owner_a) {
+            s = grid.run_end[s];
+          } else {
+            test(a, s, pos_a, radius_a);
+            ++s;
+          }
+      };
+      testSpan(a + 1, last);
+      for (const auto& [span_first, span_last] : spans) testSpan(span_first, span_last);
     }
   }
 }
