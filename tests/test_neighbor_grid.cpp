@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include "cubepack/neighbor_grid.hpp"
@@ -106,6 +107,28 @@ TEST(NeighborGrid, ReusedOutputIsOverwritten) {
   buildPairList(a.position, a.radius, a.owner, a.skin, 2, list);
   buildPairList(b.position, b.radius, b.owner, b.skin, 2, list);
   expectSameList(list, bruteForce(b), "reused output");
+}
+
+TEST(NeighborGrid, KeptGridIsRebuilt) {
+  // A grid kept from builds of other configurations (dense and sparse, larger and smaller, periodic or not, on
+  // one thread and several) gives the list of a fresh one.
+  Periodicity periodic_x;
+  periodic_x.periodic[0] = true;
+  periodic_x.lo = Vec3::Zero();
+  periodic_x.length = Vec3::Constant(2.2e-3 * std::cbrt(6000.0));
+  NeighborGrid kept;
+  for (const auto& [layout, n, threads, periodicity] :
+       {std::tuple{Layout::Uniform, 6000, 2, Periodicity{}}, std::tuple{Layout::Sparse, 800, 1, Periodicity{}},
+        std::tuple{Layout::Uniform, 6000, 3, periodic_x}, std::tuple{Layout::Clustered, 300, 2, Periodicity{}},
+        std::tuple{Layout::Uniform, 5000, 1, Periodicity{}}}) {
+    SCOPED_TRACE(testing::Message() << "layout " << static_cast<int>(layout) << ", n " << n);
+    const Cloud c = makeCloud(layout, n, 31 + n);
+    PairList fresh, reused;
+    buildPairList(c.position, c.radius, c.owner, c.skin, threads, fresh, periodicity);
+    buildPairList(c.position, c.radius, c.owner, c.skin, threads, reused, periodicity, &kept);
+    expectSameList(reused, fresh, "kept grid vs fresh");
+    EXPECT_GT(fresh.size(), std::size_t(n / 2));
+  }
 }
 
 TEST(NeighborGrid, RadiiSpanningManyCells) {

@@ -173,7 +173,7 @@ void rebuildContactLists(const Model& m, ListSkin& skin, Bodies& bodies, Spheres
   wrapPeriodicBodies(m.periodicity, bodies, spheres);
   skin.length = adaptiveSkin(m, skin, bodies);
   PairList list;
-  buildPairList(spheres.pos, spheres.radius, spheres.body, skin.length, m.threads, list, m.periodicity);
+  buildPairList(spheres.pos, spheres.radius, spheres.body, skin.length, m.threads, list, m.periodicity, &pairs.grid);
   std::vector<Vec3> history;
   carryPairHistory(pairs.list, pairs.history, list, history, m.threads);
   pairs.list = std::move(list);

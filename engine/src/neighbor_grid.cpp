@@ -13,54 +13,43 @@ namespace {
 
 using CellKey = std::array<std::int64_t, 3>;  // (z, y, x): sorts like the dense array's index
 
-/// The spheres binned in cells at least as wide as the longest pair distance, so that partners lie in the 27
+// The cells are numbered in key order ("slots"): every cell of the dense array, or the occupied cells of a
+// sparse grid.
+std::int64_t slotCount(const NeighborGrid& grid) { return static_cast<std::int64_t>(grid.cell_start.size()) - 1; }
+
+std::int64_t denseIndex(const NeighborGrid& grid, const CellKey& key) {
+  return (key[0] * grid.dims[1] + key[1]) * grid.dims[0] + key[2];
+}
+
+CellKey keyOfSlot(const NeighborGrid& grid, std::int64_t q) {
+  if (!grid.dense) return grid.occupied[q];
+  return CellKey{q / (grid.dims[0] * grid.dims[1]), q / grid.dims[0] % grid.dims[1], q % grid.dims[0]};
+}
+
+/// A cell of the dense array with all 26 neighbours inside it.
+bool isInterior(const NeighborGrid& grid, const CellKey& key) {
+  return grid.dense && key[0] >= 1 && key[0] + 1 < grid.dims[2] && key[1] >= 1 && key[1] + 1 < grid.dims[1] &&
+         key[2] >= 1 && key[2] + 1 < grid.dims[0];
+}
+
+/// The stretch of cell order holding a cell's spheres (empty if it has none).
+std::pair<int, int> cellSpan(const NeighborGrid& grid, const CellKey& key) {
+  if (grid.dense) {
+    const std::int64_t c = denseIndex(grid, key);
+    return {grid.cell_start[c], grid.cell_start[c + 1]};
+  }
+  const auto it = std::lower_bound(grid.occupied.begin(), grid.occupied.end(), key);
+  if (it == grid.occupied.end() || *it != key) return {0, 0};
+  const std::size_t c = it - grid.occupied.begin();
+  return {grid.cell_start[c], grid.cell_start[c + 1]};
+}
+
+/// Bins the spheres in cells at least as wide as the longest pair distance, so that partners lie in the 27
 /// cells around a sphere. A compact cloud is binned in a dense array of cells; a sparse one (a few far-flung
 /// spheres) would need a huge array, so its occupied cells are sorted instead and found by binary search.
-/// Either way the cells are numbered in key order ("slots": every cell of the dense array, or the occupied
-/// cells), slot q holding the spheres sorted[cell_start[q]] .. sorted[cell_start[q+1]-1] in index order.
-struct CellGrid {
-  std::int64_t dims[3] = {1, 1, 1};
-  bool periodic[3] = {false, false, false};
-  bool dense = true;
-  std::vector<int> cell_start;
-  std::vector<CellKey> occupied;  ///< sparse mode: the key of each slot
-  std::vector<int> sorted;        ///< sphere indices in cell order
-  // The spheres' positions, radii and owners in cell order, so that the search reads each cell's spheres from
-  // one contiguous stretch; and along x the (up to) three neighbouring cells of a row of the dense array are
-  // one stretch too.
-  std::vector<Vec3> pos;
-  std::vector<double> radius;
-  std::vector<int> owner;
-  std::vector<int> run_end;  ///< the first place after each in cell order that holds another owner's sphere
-
-  std::int64_t slots() const { return static_cast<std::int64_t>(cell_start.size()) - 1; }
-  std::int64_t denseIndex(const CellKey& key) const { return (key[0] * dims[1] + key[1]) * dims[0] + key[2]; }
-  /// A cell of the dense array with all 26 neighbours inside it.
-  bool isInterior(const CellKey& key) const {
-    return dense && key[0] >= 1 && key[0] + 1 < dims[2] && key[1] >= 1 && key[1] + 1 < dims[1] && key[2] >= 1 &&
-           key[2] + 1 < dims[0];
-  }
-  CellKey keyOfSlot(std::int64_t q) const {
-    if (!dense) return occupied[q];
-    return CellKey{q / (dims[0] * dims[1]), q / dims[0] % dims[1], q % dims[0]};
-  }
-  /// The stretch of cell order holding a cell's spheres (empty if it has none).
-  std::pair<int, int> cellSpan(const CellKey& key) const {
-    if (dense) {
-      const std::int64_t c = denseIndex(key);
-      return {cell_start[c], cell_start[c + 1]};
-    }
-    const auto it = std::lower_bound(occupied.begin(), occupied.end(), key);
-    if (it == occupied.end() || *it != key) return {0, 0};
-    const std::size_t c = it - occupied.begin();
-    return {cell_start[c], cell_start[c + 1]};
-  }
-};
-
-CellGrid binSpheres(const std::vector<Vec3>& position, const std::vector<double>& radius,
-                    const std::vector<int>& owner, double skin, const Periodicity& periodicity) {
+void binSpheres(const std::vector<Vec3>& position, const std::vector<double>& radius,
+                const std::vector<int>& owner, double skin, const Periodicity& periodicity, NeighborGrid& grid) {
   const int n = static_cast<int>(position.size());
-  CellGrid grid;
   // Along periodic axes positions are binned wrapped into the period.
   auto wrapped = [&](const Vec3& p) {
     Vec3 w = p;
@@ -71,13 +60,12 @@ CellGrid binSpheres(const std::vector<Vec3>& position, const std::vector<double>
       }
     return w;
   };
-  std::vector<Vec3> binned(n);
-  for (int i = 0; i < n; ++i) binned[i] = wrapped(position[i]);
-  Vec3 lo = binned[0], hi = binned[0];
+  Vec3 lo = wrapped(position[0]), hi = lo;
   double r_max = 0;
   for (int i = 0; i < n; ++i) {
-    lo = lo.cwiseMin(binned[i]);
-    hi = hi.cwiseMax(binned[i]);
+    const Vec3 w = wrapped(position[i]);
+    lo = lo.cwiseMin(w);
+    hi = hi.cwiseMax(w);
     r_max = std::max(r_max, radius[i]);
   }
   for (int k = 0; k < 3; ++k)
@@ -105,20 +93,23 @@ CellGrid binSpheres(const std::vector<Vec3>& position, const std::vector<double>
   auto keyOf = [&](const Vec3& p) { return CellKey{cellCoord(p, 2), cellCoord(p, 1), cellCoord(p, 0)}; };
 
   grid.sorted.resize(n);
+  grid.cell_start.clear();
+  grid.occupied.clear();
   if (grid.dense) {
     const std::int64_t cell_count = grid.dims[0] * grid.dims[1] * grid.dims[2];
-    std::vector<std::int64_t> cell_of(n);
+    std::vector<std::int64_t>& cell_of = grid.cell_of;
+    cell_of.resize(n);
     grid.cell_start.assign(cell_count + 1, 0);
     for (int i = 0; i < n; ++i) {
-      cell_of[i] = grid.denseIndex(keyOf(binned[i]));
+      cell_of[i] = denseIndex(grid, keyOf(wrapped(position[i])));
       ++grid.cell_start[cell_of[i] + 1];
     }
     for (std::int64_t c = 0; c < cell_count; ++c) grid.cell_start[c + 1] += grid.cell_start[c];
-    std::vector<int> fill(grid.cell_start.begin(), grid.cell_start.end() - 1);
-    for (int i = 0; i < n; ++i) grid.sorted[fill[cell_of[i]]++] = i;
+    grid.fill.assign(grid.cell_start.begin(), grid.cell_start.end() - 1);
+    for (int i = 0; i < n; ++i) grid.sorted[grid.fill[cell_of[i]]++] = i;
   } else {
     std::vector<std::pair<CellKey, int>> keyed(n);
-    for (int i = 0; i < n; ++i) keyed[i] = {keyOf(binned[i]), i};
+    for (int i = 0; i < n; ++i) keyed[i] = {keyOf(wrapped(position[i])), i};
     std::sort(keyed.begin(), keyed.end());
     for (int i = 0; i < n; ++i) {
       grid.sorted[i] = keyed[i].second;
@@ -140,13 +131,12 @@ CellGrid binSpheres(const std::vector<Vec3>& position, const std::vector<double>
   grid.run_end.resize(n);
   grid.run_end[n - 1] = n;
   for (int s = n - 2; s >= 0; --s) grid.run_end[s] = grid.owner[s + 1] == grid.owner[s] ? grid.run_end[s + 1] : s + 1;
-  return grid;
 }
 
 /// The cells around a cell (up to 26, wrapped along periodic axes, each once) that come after it in key
 /// order, as stretches of cell order. Neighbourhood is symmetric, so each pair of neighbouring cells is
 /// visited once, from the first of the two.
-void laterNeighbourSpans(const CellGrid& grid, const CellKey& key, std::vector<std::pair<int, int>>& spans) {
+void laterNeighbourSpans(const NeighborGrid& grid, const CellKey& key, std::vector<std::pair<int, int>>& spans) {
   std::array<std::int64_t, 3> range[3];
   int size[3];
   for (int k = 0; k < 3; ++k) {  // range[k] in (x, y, z) order; the key is (z, y, x)
@@ -178,17 +168,17 @@ void laterNeighbourSpans(const CellGrid& grid, const CellKey& key, std::vector<s
       if (kept == 0) continue;
       // Consecutive x cells of a dense row are one span of the cell order.
       if (grid.dense && x_hi - x_lo == kept - 1) {
-        spans.push_back({grid.cellSpan(CellKey{z, y, x_lo}).first, grid.cellSpan(CellKey{z, y, x_hi}).second});
+        spans.push_back({cellSpan(grid, CellKey{z, y, x_lo}).first, cellSpan(grid, CellKey{z, y, x_hi}).second});
         continue;
       }
       for (int ix = 0; ix < size[0]; ++ix)
-        if (!same_row || range[0][ix] > key[2]) spans.push_back(grid.cellSpan(CellKey{z, y, range[0][ix]}));
+        if (!same_row || range[0][ix] > key[2]) spans.push_back(cellSpan(grid, CellKey{z, y, range[0][ix]}));
     }
 }
 
 /// laterNeighbourSpans of a cell inside the dense array (no wrapping, no edge), by its index: the 13 cells
 /// are the next cell of its row, three of the next row and three of each of three rows of the next layer.
-void interiorLaterSpans(const CellGrid& grid, std::int64_t q, std::vector<std::pair<int, int>>& spans) {
+void interiorLaterSpans(const NeighborGrid& grid, std::int64_t q, std::vector<std::pair<int, int>>& spans) {
   const std::int64_t row = grid.dims[0], layer = grid.dims[0] * grid.dims[1];
   spans.clear();
   spans.push_back({grid.cell_start[q + 1], grid.cell_start[q + 2]});
@@ -196,30 +186,26 @@ void interiorLaterSpans(const CellGrid& grid, std::int64_t q, std::vector<std::p
     spans.push_back({grid.cell_start[first], grid.cell_start[first + 3]});
 }
 
-struct Pair {
-  int i, j;  ///< i < j
-};
-
 /// The pairs of different owners within reach among the spheres of slots [slot_begin, slot_end) and their later
 /// neighbour cells; each pair is found once. Without periodic axes the minimum image is the separation itself,
 /// and is not worked out (kPeriodic false).
 template <bool kPeriodic>
-void findPairs(const CellGrid& grid, std::int64_t slot_begin, std::int64_t slot_end, double skin,
-               const Periodicity& periodicity, std::vector<Pair>& found) {
+void findPairs(const NeighborGrid& grid, std::int64_t slot_begin, std::int64_t slot_end, double skin,
+               const Periodicity& periodicity, std::vector<std::array<int, 2>>& found) {
   std::vector<std::pair<int, int>> spans;
   auto test = [&](int a, int s, const Vec3& pos_a, double radius_a) {
     const double reach = radius_a + grid.radius[s] + skin;
     const Vec3 d = grid.pos[s] - pos_a;
     if ((kPeriodic ? periodicity.minimumImage(d) : d).squaredNorm() < reach * reach) {
       const int i = grid.sorted[a], j = grid.sorted[s];
-      found.push_back(i < j ? Pair{i, j} : Pair{j, i});
+      found.push_back(i < j ? std::array{i, j} : std::array{j, i});
     }
   };
   for (std::int64_t q = slot_begin; q < slot_end; ++q) {
     const int first = grid.cell_start[q], last = grid.cell_start[q + 1];
     if (first == last) continue;
-    const CellKey key = grid.keyOfSlot(q);
-    if (grid.isInterior(key))
+    const CellKey key = keyOfSlot(grid, q);
+    if (isInterior(grid, key))
       interiorLaterSpans(grid, q, spans);
     else
       laterNeighbourSpans(grid, key, spans);
@@ -243,14 +229,15 @@ void findPairs(const CellGrid& grid, std::int64_t slot_begin, std::int64_t slot_
 }
 
 /// The pairs as rows of ascending partners: a counting sort by the first sphere, then each (short) row sorted.
-void assembleRows(int n, const std::vector<std::vector<Pair>>& blocks, PairList& out) {
-  for (const auto& block : blocks)
-    for (const Pair& p : block) ++out.row_start[p.i + 1];
+void assembleRows(int n, NeighborGrid& grid, PairList& out) {
+  for (const auto& block : grid.found)
+    for (const auto& [i, j] : block) ++out.row_start[i + 1];
   for (int i = 0; i < n; ++i) out.row_start[i + 1] += out.row_start[i];
   out.partner.resize(out.row_start[n]);
-  std::vector<int> fill(out.row_start.begin(), out.row_start.end() - 1);
-  for (const auto& block : blocks)
-    for (const Pair& p : block) out.partner[fill[p.i]++] = p.j;
+  std::vector<int>& fill = grid.fill;
+  fill.assign(out.row_start.begin(), out.row_start.end() - 1);
+  for (const auto& block : grid.found)
+    for (const auto& [i, j] : block) out.partner[fill[i]++] = j;
   for (int i = 0; i < n; ++i)
     if (out.row_start[i + 1] - out.row_start[i] > 1)
       std::sort(out.partner.begin() + out.row_start[i], out.partner.begin() + out.row_start[i + 1]);
@@ -260,18 +247,21 @@ void assembleRows(int n, const std::vector<std::vector<Pair>>& blocks, PairList&
 
 void buildPairList(const std::vector<Vec3>& position, const std::vector<double>& radius,
                    const std::vector<int>& owner, double skin, int threads, PairList& out,
-                   const Periodicity& periodicity) {
+                   const Periodicity& periodicity, NeighborGrid* kept_grid) {
   const int n = static_cast<int>(position.size());
   out.row_start.assign(n + 1, 0);
   out.partner.clear();
   if (n == 0) return;
-  const CellGrid grid = binSpheres(position, radius, owner, skin, periodicity);
+  NeighborGrid own_grid;
+  NeighborGrid& grid = kept_grid ? *kept_grid : own_grid;
+  binSpheres(position, radius, owner, skin, periodicity, grid);
 
   // Each thread takes a contiguous block of cells holding about n / nt spheres. Which pairs there are does not
   // depend on the blocks, and the rows are sorted, so the list is the same for any thread count.
   // Small lists are built on one thread: starting threads would cost more than the work.
   const int nt = n < 4096 ? 1 : std::max(1, threads > 0 ? threads : omp_get_max_threads());
-  std::vector<std::vector<Pair>> blocks(nt);
+  grid.found.resize(nt);
+  for (auto& block : grid.found) block.clear();
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
@@ -279,13 +269,13 @@ void buildPairList(const std::vector<Vec3>& position, const std::vector<double>&
       return std::lower_bound(grid.cell_start.begin(), grid.cell_start.end() - 1, static_cast<int>(s)) - grid.cell_start.begin();
     };
     const std::int64_t slot_begin = t == 0 ? 0 : slotOfSphere(std::int64_t(n) * t / nt);
-    const std::int64_t slot_end = t == nt - 1 ? grid.slots() : slotOfSphere(std::int64_t(n) * (t + 1) / nt);
+    const std::int64_t slot_end = t == nt - 1 ? slotCount(grid) : slotOfSphere(std::int64_t(n) * (t + 1) / nt);
     if (periodicity.any())
-      findPairs<true>(grid, slot_begin, slot_end, skin, periodicity, blocks[t]);
+      findPairs<true>(grid, slot_begin, slot_end, skin, periodicity, grid.found[t]);
     else
-      findPairs<false>(grid, slot_begin, slot_end, skin, periodicity, blocks[t]);
+      findPairs<false>(grid, slot_begin, slot_end, skin, periodicity, grid.found[t]);
   }
-  assembleRows(n, blocks, out);
+  assembleRows(n, grid, out);
 }
 
 }  // namespace cubepack

@@ -164,6 +164,7 @@ struct PairContacts {
   std::vector<TouchingList> touched;  ///< per team member, its touching pairs in index order
   std::vector<unsigned char> touching;  ///< touching at the last force evaluation (1 after a list build: unknown)
   std::vector<double> damping;      ///< dashpot share in its body pair (pair damping scope; pair_damping.cpp)
+  NeighborGrid grid;                ///< the neighbour search's arrays, kept for the next list build
 
   std::size_t size() const { return list.size(); }
 };

@@ -1,6 +1,8 @@
 #pragma once
 // Neighbour search over element spheres on a uniform cell grid: cost linear in the number of spheres.
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "cubepack/types.hpp"
@@ -30,11 +32,33 @@ struct PairList {
   std::size_t size() const { return partner.size(); }
 };
 
+/// The spheres binned in cells, as buildPairList leaves them. A caller that builds lists again and again keeps
+/// one and passes it back, so that a build reuses these arrays instead of allocating them and touching fresh
+/// memory, which takes longer than the search on a large bed. What it held never changes a list.
+struct NeighborGrid {
+  std::int64_t dims[3] = {1, 1, 1};  ///< cells along x, y, z
+  bool periodic[3] = {false, false, false};
+  bool dense = true;  ///< an array of all cells; else only the occupied ones, sorted by (z, y, x)
+  std::vector<int> cell_start;  ///< the spheres of cell (slot) q: sorted[cell_start[q]] .. sorted[cell_start[q+1]-1]
+  std::vector<std::array<std::int64_t, 3>> occupied;  ///< sparse: the (z, y, x) of each slot
+  std::vector<int> sorted;  ///< sphere indices in cell order, in index order within a cell
+  // The spheres' positions, radii and owners in cell order, so that the search reads each cell's spheres from
+  // one contiguous stretch.
+  std::vector<Vec3> pos;
+  std::vector<double> radius;
+  std::vector<int> owner;
+  std::vector<int> run_end;  ///< the first place after each in cell order that holds another owner's sphere
+  // Working arrays of the binning and the search.
+  std::vector<std::int64_t> cell_of;
+  std::vector<int> fill;
+  std::vector<std::vector<std::array<int, 2>>> found;  ///< per thread, the pairs (i < j) it found
+};
+
 /// All pairs i < j of spheres of different owners with |x_i - x_j| < r_i + r_j + skin (the shortest image
 /// across periodic boundaries). The result is the same for any thread count. Along a periodic axis the
-/// period must be at least twice the longest pair distance.
+/// period must be at least twice the longest pair distance. `grid`: one kept from an earlier build, or none.
 void buildPairList(const std::vector<Vec3>& position, const std::vector<double>& radius,
                    const std::vector<int>& owner, double skin, int threads, PairList& out,
-                   const Periodicity& periodicity = {});
+                   const Periodicity& periodicity = {}, NeighborGrid* grid = nullptr);
 
 }  // namespace cubepack
