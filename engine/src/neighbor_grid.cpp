@@ -60,12 +60,13 @@ void binSpheres(const std::vector<Vec3>& position, const std::vector<double>& ra
       }
     return w;
   };
-  Vec3 lo = wrapped(position[0]), hi = lo;
+  // The bounds along a periodic axis are the period's, so the positions' own bounds are needed (and the
+  // positions are the wrapped ones) only along the others.
+  Vec3 lo = position[0], hi = position[0];
   double r_max = 0;
   for (int i = 0; i < n; ++i) {
-    const Vec3 w = wrapped(position[i]);
-    lo = lo.cwiseMin(w);
-    hi = hi.cwiseMax(w);
+    lo = lo.cwiseMin(position[i]);
+    hi = hi.cwiseMax(position[i]);
     r_max = std::max(r_max, radius[i]);
   }
   for (int k = 0; k < 3; ++k)
