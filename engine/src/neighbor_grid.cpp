@@ -214,6 +214,7 @@ void findPairs(const NeighborGrid& grid, std::int64_t slot_begin, std::int64_t s
       const Vec3 pos_a = grid.pos[a];
       const double radius_a = grid.radius[a];
       const int owner_a = grid.owner[a];
+      // A body's spheres have consecutive indices, so its spheres in a stretch of cell order are runs.
       auto testSpan = [&](int span_first, int span_last) {
         for (int s = span_first; s < span_last;)
           if (grid.owner[s] == owner_a) {
@@ -223,7 +224,7 @@ void findPairs(const NeighborGrid& grid, std::int64_t slot_begin, std::int64_t s
             ++s;
           }
       };
-      testSpan(a + 1, last);
+      testSpan(a + 1, last);  // the spheres after it in its own cell
       for (const auto& [span_first, span_last] : spans) testSpan(span_first, span_last);
     }
   }

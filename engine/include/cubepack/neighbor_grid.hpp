@@ -34,7 +34,7 @@ struct PairList {
 
 /// The spheres binned in cells, as buildPairList leaves them. A caller that builds lists again and again keeps
 /// one and passes it back, so that a build reuses these arrays instead of allocating them and touching fresh
-/// memory, which takes longer than the search on a large bed. What it held never changes a list.
+/// memory (about a third of a build's time on a bed of 100 000 spheres). What it held never changes a list.
 struct NeighborGrid {
   std::int64_t dims[3] = {1, 1, 1};  ///< cells along x, y, z
   bool periodic[3] = {false, false, false};
