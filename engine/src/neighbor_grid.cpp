@@ -13,6 +13,17 @@ namespace {
 
 using CellKey = std::array<std::int64_t, 3>;  // (z, y, x): sorts like the dense array's index
 
+/// The stretches of cell order of a cell's later neighbours, at most one per neighbour cell: a fixed array,
+/// since they are worked out for every occupied cell.
+struct Spans {
+  std::array<std::pair<int, int>, 26> span;
+  int count = 0;
+  void push_back(std::pair<int, int> s) { span[count++] = s; }
+  void clear() { count = 0; }
+  const std::pair<int, int>* begin() const { return span.data(); }
+  const std::pair<int, int>* end() const { return span.data() + count; }
+};
+
 // The cells are numbered in key order ("slots"): every cell of the dense array, or the occupied cells of a
 // sparse grid.
 std::int64_t slotCount(const NeighborGrid& grid) { return static_cast<std::int64_t>(grid.cell_start.size()) - 1; }
@@ -137,7 +148,7 @@ void binSpheres(const std::vector<Vec3>& position, const std::vector<double>& ra
 /// The cells around a cell (up to 26, wrapped along periodic axes, each once) that come after it in key
 /// order, as stretches of cell order. Neighbourhood is symmetric, so each pair of neighbouring cells is
 /// visited once, from the first of the two.
-void laterNeighbourSpans(const NeighborGrid& grid, const CellKey& key, std::vector<std::pair<int, int>>& spans) {
+void laterNeighbourSpans(const NeighborGrid& grid, const CellKey& key, Spans& spans) {
   std::array<std::int64_t, 3> range[3];
   int size[3];
   for (int k = 0; k < 3; ++k) {  // range[k] in (x, y, z) order; the key is (z, y, x)
@@ -179,7 +190,7 @@ void laterNeighbourSpans(const NeighborGrid& grid, const CellKey& key, std::vect
 
 /// laterNeighbourSpans of a cell inside the dense array (no wrapping, no edge), by its index: the 13 cells
 /// are the next cell of its row, three of the next row and three of each of three rows of the next layer.
-void interiorLaterSpans(const NeighborGrid& grid, std::int64_t q, std::vector<std::pair<int, int>>& spans) {
+void interiorLaterSpans(const NeighborGrid& grid, std::int64_t q, Spans& spans) {
   const std::int64_t row = grid.dims[0], layer = grid.dims[0] * grid.dims[1];
   spans.clear();
   spans.push_back({grid.cell_start[q + 1], grid.cell_start[q + 2]});
@@ -193,7 +204,7 @@ void interiorLaterSpans(const NeighborGrid& grid, std::int64_t q, std::vector<st
 template <bool kPeriodic>
 void findPairs(const NeighborGrid& grid, std::int64_t slot_begin, std::int64_t slot_end, double skin,
                const Periodicity& periodicity, std::vector<std::array<int, 2>>& found) {
-  std::vector<std::pair<int, int>> spans;
+  Spans spans;
   auto test = [&](int a, int s, const Vec3& pos_a, double radius_a) {
     const double reach = radius_a + grid.radius[s] + skin;
     const Vec3 d = grid.pos[s] - pos_a;
