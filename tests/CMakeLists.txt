@@ -47,7 +47,8 @@ if(CUBEPACK_SANITIZE)
   set_directory_properties(PROPERTIES COMPILE_OPTIONS "${CUBEPACK_TEST_DIRECTORY_OPTIONS}")
   # Except where the test's own code does the computing: the brute-force contact search at every step, the
   # order parameters of many random beds (at -O0 they take 3 and 1.5 times as long as at -O1).
-  set_source_files_properties(test_contact_lists.cpp test_analysis_random.cpp PROPERTIES COMPILE_OPTIONS -O1)
+  set_source_files_properties(test_contact_lists.cpp test_analysis_random.cpp PROPERTIES COMPILE_OPTIONS -O1
+    SKIP_PRECOMPILE_HEADERS ON)  # the header was precompiled at -O0, which GCC will not use at -O1
 endif()
 
 # In the Release build the tests' own code is compiled at -O1: it mostly calls the libraries (at -O3), and -O1
