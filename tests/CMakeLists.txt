@@ -46,8 +46,10 @@ if(CUBEPACK_SANITIZE)
   list(APPEND CUBEPACK_TEST_DIRECTORY_OPTIONS -O0)
   set_directory_properties(PROPERTIES COMPILE_OPTIONS "${CUBEPACK_TEST_DIRECTORY_OPTIONS}")
   # Except where the test's own code does the computing: the brute-force contact search at every step, the
-  # order parameters of many random beds (at -O0 they take 3 and 1.5 times as long as at -O1).
-  set_source_files_properties(test_contact_lists.cpp test_analysis_random.cpp PROPERTIES COMPILE_OPTIONS -O1
+  # brute-force neighbour lists of clouds large enough to be split between threads, the order parameters of many
+  # random beds (at -O0 they take 3, 20 and 1.5 times as long as at -O1).
+  set_source_files_properties(test_contact_lists.cpp test_neighbor_grid.cpp test_analysis_random.cpp
+    PROPERTIES COMPILE_OPTIONS -O1
     SKIP_PRECOMPILE_HEADERS ON)  # the header was precompiled at -O0, which GCC will not use at -O1
 endif()
 
