@@ -21,6 +21,13 @@ set(CMAKE_UNITY_BUILD ${CUBEPACK_UNITY_BUILD})
 set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 
 add_compile_options(-Wall -Wextra)
+# The gold linker (binutils, as the default one) links a test executable in half the time; the build links
+# about 45 of them per tree.
+include(CheckLinkerFlag)
+check_linker_flag(CXX -fuse-ld=gold CUBEPACK_HAVE_GOLD_LINKER)
+if(CUBEPACK_HAVE_GOLD_LINKER)
+  add_link_options(-fuse-ld=gold)
+endif()
 if(CUBEPACK_NATIVE AND NOT CUBEPACK_SANITIZE)
   add_compile_options(-march=native)
 endif()
