@@ -163,9 +163,10 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
   const double dt = m.settings.time_step;
   LaneBatch batch;
   batch.sink = sink;
+  const bool one_radius = spheres.min_radius == spheres.max_radius;  // as in sphereSphereForces
   for (long c = begin; c < end; ++c) {
     const int i = contacts.sphere[c], wall = contacts.wall[c];
-    const double r = spheres.radius[i];
+    const double r = one_radius ? spheres.min_radius : spheres.radius[i];
     Vec3 normal;
     const double overlap = walls.geometry[wall].overlap(walls.shift[wall], spheres.pos[i], r, normal);
     if (overlap <= 0) {
@@ -176,7 +177,7 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
       continue;
     }
     contacts.touching[c] = 1;
-    const int b = spheres.body[i];
+    const int b = contacts.body[c];
     const Vec3 point = spheres.pos[i] + (r - 0.5 * overlap) * normal;
     const Vec3 arm = point - bodies.x[b];
     const int l = batch.count++;

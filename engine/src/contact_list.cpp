@@ -39,6 +39,7 @@ void buildWallCandidates(const Model& m, double skin, const Spheres& spheres, Wa
   old_wall.swap(contacts.wall);
   old_history.swap(contacts.history);
   if (wall_count == 0) {
+    contacts.body.clear();
     contacts.out.clear();
     contacts.torques.clear();
     contacts.touching.clear();
@@ -73,12 +74,15 @@ void buildWallCandidates(const Model& m, double skin, const Spheres& spheres, Wa
     if (a < old_sphere.size() && std::int64_t(old_sphere[a]) * wall_count + old_wall[a] == key)
       contacts.history[c] = old_history[a];
   }
-  prepareWallContacts(contacts);
+  prepareWallContacts(spheres, contacts);
 }
 
 }  // namespace
 
-void prepareWallContacts(WallContacts& contacts) {
+// As for pairs (preparePairs): a sphere's body is a load from anywhere in the sphere array.
+void prepareWallContacts(const Spheres& spheres, WallContacts& contacts) {
+  contacts.body.resize(contacts.size());
+  for (std::size_t c = 0; c < contacts.size(); ++c) contacts.body[c] = spheres.body[contacts.sphere[c]];
   contacts.out.assign(contacts.size(), ContactOutput{});
   contacts.torques.assign(contacts.size(), ContactTorques{});
   contacts.touching.assign(contacts.size(), 1);

@@ -342,7 +342,7 @@ void Simulation::restoreDynamicState(const DynamicState& d) {
   wc.sphere = d.wall_sphere;
   wc.wall = d.wall_index;
   wc.history = d.wall_history;
-  prepareWallContacts(wc);
+  prepareWallContacts(s.spheres, wc);
   if (lists_fit && d.lists_current) {
     s.spheres.pos_at_build = d.sphere_position_at_build;
     s.walls.shift_at_build = d.wall_shift_at_build;

@@ -172,6 +172,7 @@ struct PairContacts {
 /// Sphere-wall candidates, index c, sorted by sphere then wall.
 struct WallContacts {
   std::vector<int> sphere, wall;
+  std::vector<int> body;            ///< the body of each candidate's sphere, read with the candidate in order
   std::vector<Vec3> history;        ///< tangential displacement (m)
   std::vector<ContactOutput> out;   ///< valid where `touching`
   std::vector<ContactTorques> torques;  ///< as PairContacts::torques
@@ -260,7 +261,8 @@ void rebuildContactLists(const Model& model, ListSkin& skin, Bodies& bodies, Sph
                          WallContacts& wall_contacts, Walls& walls, StepStats& stats);  // wrap periodic bodies,
                                                                 // new candidate lists, history carried over
 void preparePairs(const Spheres& spheres, PairContacts& pairs);  // each pair's bodies; outputs sized, touching unknown
-void prepareWallContacts(WallContacts& contacts);  // outputs sized, touching unknown
+void prepareWallContacts(const Spheres& spheres, WallContacts& contacts);  // each candidate's body; outputs sized,
+                                                                         // touching unknown
 void buildIncidence(Bodies& bodies, const Spheres& spheres, const PairContacts& pairs,
                     const WallContacts& wall_contacts);  // each body's contacts in a fixed order
 // With the pair damping scope: each contact's share of its body pair's dashpot, from the current overlaps.
