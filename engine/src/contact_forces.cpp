@@ -1,8 +1,9 @@
 // Contact forces: the contact law on every candidate pair (each pair writes only its own output), then each
 // body's sum of its touching contacts, always in the same order: pairs by index, then walls by index. On one
 // thread the law's results are added into the sums as they come, which is that order; on several, each thread
-// lists the contacts it evaluated, and after a barrier each sums its own bodies from all the lists in turn. No
-// two threads ever add into the same body, so the result does not depend on the thread count.
+// lists what each contact it evaluated adds to each of its two bodies, in a list for the thread that sums that
+// body, and after a barrier each thread sums its own bodies from the lists meant for it, the threads' lists in
+// turn. No two threads ever add into the same body, so the result does not depend on the thread count.
 #include <algorithm>
 
 #include "contact_lanes.hpp"
@@ -13,11 +14,22 @@ namespace cubepack {
 namespace {
 
 // Where each evaluated contact goes besides its output and history: on one thread straight into the bodies'
-// contact force and torque sums; on several, its torques are stored and it is listed for the sums.
+// contact force and torque sums; on several, into this member's lists of shares, one for each member that sums
+// bodies (member u sums the bodies of shareBegin's share u).
 struct ContactSink {
   Vec3* force = nullptr;   ///< the sums (one thread), or null
   Vec3* torque = nullptr;
-  std::vector<TouchingContact>* touched = nullptr;  ///< this member's list (several threads)
+  ContactShares* shares = nullptr;  ///< this member's (several threads)
+  int bodies = 0;                   ///< the number of bodies the members share (several threads)
+
+  void add(int body, const Vec3& f, const Vec3& t) const {
+    shares->to[memberOf(body)].push_back({body, f, t});
+  }
+  // The u with shareBegin(bodies, u, members) <= body < shareBegin(bodies, u + 1, members).
+  int memberOf(int body) const {
+    const long members = static_cast<long>(shares->to.size());
+    return static_cast<int>(((body + 1L) * members + bodies - 1) / bodies - 1);
+  }
 };
 
 // Touching contacts waiting for their law, in groups of four (contact_lanes.hpp): their kinematics, and what
@@ -39,8 +51,7 @@ struct LaneBatch {
   // compiled copy serves every call, so the compiler's choice of fused multiply-adds is the same for every
   // contact, whether its batch is flushed full or at the end of a thread's share.
   __attribute__((noinline)) void flush(const PairParameters& law, double dt, std::vector<ContactOutput>& out,
-                                       std::vector<ContactTorques>& torques, std::vector<Vec3>& history,
-                                       bool two_bodies) {
+                                       std::vector<Vec3>& history, bool two_bodies) {
     if (count == 0) return;
     const int groups = (count + 3) / 4;
     if (count % 4) k[groups - 1].pad(count % 4);
@@ -64,8 +75,9 @@ struct LaneBatch {
             sink.torque[body_j[slot]] += torque_j;
           }
         } else {
-          torques[index[slot]] = {torque_i, torque_j};
-          sink.touched->push_back({index[slot], body_i[slot], body_j[slot]});
+          // Adding -force is subtracting force, bit for bit: the sums are those of one thread.
+          sink.add(body_i[slot], force, torque_i);
+          if (two_bodies) sink.add(body_j[slot], -force, torque_j);
         }
       }
     }
@@ -151,11 +163,11 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
       batch.arm_i[l] = arm_i;
       batch.arm_j[l] = arm_j;
       batch.overlap[l] = overlap;
-      if (batch.count == LaneBatch::kSize) batch.flush(m.particle_pair, dt, pairs.out, pairs.torques, pairs.history, true);
+      if (batch.count == LaneBatch::kSize) batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
       largest = std::max(largest, overlap);
     }
   }
-  batch.flush(m.particle_pair, dt, pairs.out, pairs.torques, pairs.history, true);
+  batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
 }
 
 void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
@@ -188,38 +200,25 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
     batch.body_j[l] = -1;  // no second body
     batch.arm_i[l] = arm;
     batch.overlap[l] = overlap;
-    if (batch.count == LaneBatch::kSize) batch.flush(m.wall_pair, dt, contacts.out, contacts.torques, contacts.history, false);
+    if (batch.count == LaneBatch::kSize) batch.flush(m.wall_pair, dt, contacts.out, contacts.history, false);
     largest = std::max(largest, overlap);
   }
-  batch.flush(m.wall_pair, dt, contacts.out, contacts.torques, contacts.history, false);
+  batch.flush(m.wall_pair, dt, contacts.out, contacts.history, false);
 }
 
-// Member t's bodies [lo, hi): their sums from every member's list of touching contacts, members in turn and
-// pairs before walls, which is the order one thread adds them in.
-void sumBodies(Bodies& bodies, const PairContacts& pairs, const WallContacts& wall_contacts, int members, int lo,
-               int hi) {
+// Member u's bodies [lo, hi): their sums from the shares every member listed for u, pairs before walls and
+// members in turn, which is the order one thread adds them in.
+void sumBodies(Bodies& bodies, const PairContacts& pairs, const WallContacts& wall_contacts, int members, int u,
+               int lo, int hi) {
   for (int b = lo; b < hi; ++b) {
     bodies.F_contact[b].setZero();
     bodies.T[b].setZero();
   }
-  const auto mine = [&](int b) { return static_cast<unsigned>(b - lo) < static_cast<unsigned>(hi - lo); };
-  for (int u = 0; u < members; ++u)
-    for (const TouchingContact& c : pairs.touched[u].items) {
-      const Vec3& force = pairs.out[c.index].force_i;
-      if (mine(c.body_i)) {
-        bodies.F_contact[c.body_i] += force;
-        bodies.T[c.body_i] += pairs.torques[c.index].torque_i;
-      }
-      if (mine(c.body_j)) {
-        bodies.F_contact[c.body_j] -= force;
-        bodies.T[c.body_j] += pairs.torques[c.index].torque_j;
-      }
-    }
-  for (int u = 0; u < members; ++u)
-    for (const TouchingContact& c : wall_contacts.touched[u].items)
-      if (mine(c.body_i)) {
-        bodies.F_contact[c.body_i] += wall_contacts.out[c.index].force_i;
-        bodies.T[c.body_i] += wall_contacts.torques[c.index].torque_i;
+  for (const std::vector<ContactShares>* shares : {&pairs.shares, &wall_contacts.shares})
+    for (int t = 0; t < members; ++t)
+      for (const BodyShare& share : (*shares)[t].to[u]) {
+        bodies.F_contact[share.body] += share.force;
+        bodies.T[share.body] += share.torque;
       }
 }
 
@@ -258,19 +257,21 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
   }
   // One team for the whole stage: the contact laws of pairs and walls (no barrier between them), one barrier,
   // then each member's share of the bodies: their sums, kicks and checks.
-  pairs.touched.resize(members);
-  wall_contacts.touched.resize(members);
+  pairs.shares.resize(members);
+  wall_contacts.shares.resize(members);
   forEachMember(team, members, [&](int t, int nt) {
     double largest = 0;
-    pairs.touched[t].items.clear();
-    wall_contacts.touched[t].items.clear();
+    for (ContactShares* shares : {&pairs.shares[t], &wall_contacts.shares[t]}) {
+      shares->to.resize(nt);
+      for (std::vector<BodyShare>& list : shares->to) list.clear();
+    }
     sphereSphereForces(m, bodies, spheres, pairs, shareBegin(pair_count, t, nt), shareBegin(pair_count, t + 1, nt),
-                       largest, ContactSink{nullptr, nullptr, &pairs.touched[t].items});
+                       largest, ContactSink{nullptr, nullptr, &pairs.shares[t], n});
     sphereWallForces(m, bodies, spheres, wall_contacts, walls, shareBegin(wall_count, t, nt),
-                     shareBegin(wall_count, t + 1, nt), largest, ContactSink{nullptr, nullptr, &wall_contacts.touched[t].items});
+                     shareBegin(wall_count, t + 1, nt), largest, ContactSink{nullptr, nullptr, &wall_contacts.shares[t], n});
     team->barrier();
     const int lo = shareBegin(n, t, nt), hi = shareBegin(n, t + 1, nt);
-    sumBodies(bodies, pairs, wall_contacts, nt, lo, hi);
+    sumBodies(bodies, pairs, wall_contacts, nt, t, lo, hi);
     int bad = n;
     for (int b = lo; b < hi; ++b) {
       bodies.F[b] = bodies.F_contact[b] + m.settings.gravity / bodies.inv_mass[b];

@@ -41,7 +41,6 @@ void buildWallCandidates(const Model& m, double skin, const Spheres& spheres, Wa
   if (wall_count == 0) {
     contacts.body.clear();
     contacts.out.clear();
-    contacts.torques.clear();
     contacts.touching.clear();
     return;
   }
@@ -84,7 +83,6 @@ void prepareWallContacts(const Spheres& spheres, WallContacts& contacts) {
   contacts.body.resize(contacts.size());
   for (std::size_t c = 0; c < contacts.size(); ++c) contacts.body[c] = spheres.body[contacts.sphere[c]];
   contacts.out.assign(contacts.size(), ContactOutput{});
-  contacts.torques.assign(contacts.size(), ContactTorques{});
   contacts.touching.assign(contacts.size(), 1);
 }
 
@@ -94,7 +92,6 @@ void preparePairs(const Spheres& spheres, PairContacts& pairs) {
   pairs.bodies.resize(n);
   for (std::size_t p = 0; p < n; ++p) pairs.bodies[p] = {spheres.body[pairs.first[p]], spheres.body[pairs.list.partner[p]]};
   pairs.out.assign(n, ContactOutput{});  // nothing of the last lists' contacts is left to read
-  pairs.torques.assign(n, ContactTorques{});
   pairs.touching.assign(n, 1);
 }
 

@@ -17,22 +17,17 @@ struct ContactOutput {
   double overlap = 0;            ///< > 0 while touching (m)
 };
 
-/// A touching contact as the per-body sums of several threads read it back: its index and its bodies.
-struct TouchingContact {
-  long index;
-  int body_i, body_j;  ///< body_j unused for walls
+/// What one touching contact adds to one of its bodies, as the per-body sums of several threads read it back.
+struct BodyShare {
+  int body;
+  Vec3 force;   ///< (N)
+  Vec3 torque;  ///< about the body's centre (N m)
 };
 
-/// One team member's touching contacts, on a cache line of its own: members append to theirs at once.
-struct alignas(64) TouchingList {
-  std::vector<TouchingContact> items;
-};
-
-/// The torques of one contact about its bodies' centres, kept only for the per-body sums of several threads
-/// (contact_forces.cpp); one thread adds them into the sums as they are computed.
-struct ContactTorques {
-  Vec3 torque_i = Vec3::Zero();  ///< on body i (N m)
-  Vec3 torque_j = Vec3::Zero();  ///< on body j (N m); unused for walls
+/// One team member's shares of the contacts it evaluated, in index order, one list for each member that sums
+/// bodies (to[u]: the shares of member u's bodies), on cache lines of their own: members append at once.
+struct alignas(64) ContactShares {
+  std::vector<std::vector<BodyShare>> to;
 };
 
 /// A wall of either kind, as the contact stages see it.
@@ -160,8 +155,7 @@ struct PairContacts {
   std::vector<std::array<int, 2>> bodies;  ///< the bodies of each pair's spheres, read with the pair in order
   std::vector<Vec3> history;        ///< tangential displacement (m)
   std::vector<ContactOutput> out;   ///< valid where `touching`
-  std::vector<ContactTorques> torques;  ///< valid where `touching`, after a force evaluation on several threads
-  std::vector<TouchingList> touched;  ///< per team member, its touching pairs in index order
+  std::vector<ContactShares> shares;  ///< per team member, after a force evaluation on several threads
   std::vector<unsigned char> touching;  ///< touching at the last force evaluation (1 after a list build: unknown)
   std::vector<double> damping;      ///< dashpot share in its body pair (pair damping scope; pair_damping.cpp)
   NeighborGrid grid;                ///< the neighbour search's arrays, kept for the next list build
@@ -175,8 +169,7 @@ struct WallContacts {
   std::vector<int> body;            ///< the body of each candidate's sphere, read with the candidate in order
   std::vector<Vec3> history;        ///< tangential displacement (m)
   std::vector<ContactOutput> out;   ///< valid where `touching`
-  std::vector<ContactTorques> torques;  ///< as PairContacts::torques
-  std::vector<TouchingList> touched;  ///< as PairContacts::touched
+  std::vector<ContactShares> shares;  ///< as PairContacts::shares
   std::vector<unsigned char> touching;  ///< touching at the last force evaluation (1 after a list build: unknown)
   std::vector<double> damping;      ///< dashpot share in its body-wall pair (pair damping scope)
 
