@@ -30,8 +30,8 @@ void carryPairHistory(const PairList& old_pairs, const std::vector<Vec3>& old_hi
   }
 }
 
-void buildWallCandidates(const Model& m, double skin, const Spheres& spheres, WallContacts& contacts,
-                         const Walls& walls) {
+void buildWallCandidates(const Model& m, double skin, const Bodies& bodies, const Spheres& spheres,
+                         WallContacts& contacts, const Walls& walls) {
   const int n = spheres.count(), wall_count = walls.count();
   std::vector<int> old_sphere, old_wall;
   std::vector<Vec3> old_history;
@@ -46,18 +46,33 @@ void buildWallCandidates(const Model& m, double skin, const Spheres& spheres, Wa
   }
   const std::vector<Vec3>& shift = walls.shift;  // moveWalls
 
+  // Body by body: a wall's overlap grows by at most the distance moved, so no sphere of a body comes within the
+  // skin of a wall that a sphere as large as all of them at the body's centre (the largest radius plus the
+  // body's reach, with a margin for rounding) does not come within the skin of. Most bodies are far from
+  // every wall, and their spheres are not tested.
+  const int body_count = bodies.count();
   const int nt = n >= kParallelItems ? m.threads : 1;
   std::vector<std::vector<int>> block(nt);
 #pragma omp parallel num_threads(nt)
   {
     const int t = omp_get_thread_num();
-    const int begin = static_cast<int>(std::int64_t(n) * t / nt), end = static_cast<int>(std::int64_t(n) * (t + 1) / nt);
-    for (int i = begin; i < end; ++i)
+    std::vector<int> near_walls;
+    for (int b = static_cast<int>(std::int64_t(body_count) * t / nt),
+             end = static_cast<int>(std::int64_t(body_count) * (t + 1) / nt);
+         b < end; ++b) {
+      near_walls.clear();
+      const double body_radius = (bodies.reach[b] + spheres.max_radius) * (1 + 1e-9) + 1e-12;
       for (int k = 0; k < wall_count; ++k) {
         Vec3 normal;
-        const double gap = -walls.geometry[k].overlap(shift[k], spheres.pos[i], spheres.radius[i], normal);
-        if (gap < skin) block[t].push_back(i * wall_count + k);
+        if (-walls.geometry[k].overlap(shift[k], bodies.x[b], body_radius, normal) < skin) near_walls.push_back(k);
       }
+      for (int i = bodies.sphere_begin[b]; i < bodies.sphere_begin[b + 1]; ++i)
+        for (int k : near_walls) {
+          Vec3 normal;
+          const double gap = -walls.geometry[k].overlap(shift[k], spheres.pos[i], spheres.radius[i], normal);
+          if (gap < skin) block[t].push_back(i * wall_count + k);
+        }
+    }
   }
   for (const auto& b : block)
     for (int code : b) {
@@ -185,7 +200,7 @@ void rebuildContactLists(const Model& m, ListSkin& skin, Bodies& bodies, Spheres
     for (int p = pairs.list.row_start[i]; p < pairs.list.row_start[i + 1]; ++p) pairs.first[p] = i;
   preparePairs(spheres, pairs);
 
-  buildWallCandidates(m, skin.length, spheres, wall_contacts, walls);
+  buildWallCandidates(m, skin.length, bodies, spheres, wall_contacts, walls);
   buildIncidence(bodies, spheres, pairs, wall_contacts);
 
   spheres.pos_at_build = spheres.pos;
