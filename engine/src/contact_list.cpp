@@ -1,8 +1,7 @@
 // Verlet lists of element contacts: every sphere-sphere and sphere-wall pair whose gap is below the skin.
 // The lists stay valid until some gap may have closed by the skin; the tangential history of each pair is
-// carried into the new lists, keyed by the (sphere, sphere) or (sphere, wall) pair.
-#include <omp.h>
-
+// carried into the new lists, keyed by the (sphere, sphere) or (sphere, wall) pair. The shared parts of a build
+// run on the time step's team: OpenMP's threads would spin on after them, holding a core the team needs.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -15,23 +14,25 @@ namespace {
 
 // Carry the history of pairs present in both lists (rows sorted by partner, so a merge per row).
 void carryPairHistory(const PairList& old_pairs, const std::vector<Vec3>& old_history, const PairList& pairs,
-                      std::vector<Vec3>& history, int threads) {
+                      std::vector<Vec3>& history, ThreadTeam* team) {
   const int rows = static_cast<int>(pairs.row_start.size()) - 1;
   const int old_rows = static_cast<int>(old_pairs.row_start.size()) - 1;
+  const int common = std::min(rows, old_rows);
   history.assign(pairs.size(), Vec3::Zero());
-#pragma omp parallel for num_threads(threads) schedule(static) if (rows >= kParallelItems)
-  for (int i = 0; i < std::min(rows, old_rows); ++i) {
-    int a = old_pairs.row_start[i];
-    const int a_end = old_pairs.row_start[i + 1];
-    for (int b = pairs.row_start[i]; b < pairs.row_start[i + 1] && a < a_end; ++b) {
-      while (a < a_end && old_pairs.partner[a] < pairs.partner[b]) ++a;
-      if (a < a_end && old_pairs.partner[a] == pairs.partner[b]) history[b] = old_history[a];
+  forEachMember(team, membersFor(team, rows >= kParallelItems), [&](int t, int nt) {
+    for (int i = shareBegin(common, t, nt), end = shareBegin(common, t + 1, nt); i < end; ++i) {
+      int a = old_pairs.row_start[i];
+      const int a_end = old_pairs.row_start[i + 1];
+      for (int b = pairs.row_start[i]; b < pairs.row_start[i + 1] && a < a_end; ++b) {
+        while (a < a_end && old_pairs.partner[a] < pairs.partner[b]) ++a;
+        if (a < a_end && old_pairs.partner[a] == pairs.partner[b]) history[b] = old_history[a];
+      }
     }
-  }
+  });
 }
 
-void buildWallCandidates(const Model& m, double skin, const Bodies& bodies, const Spheres& spheres,
-                         WallContacts& contacts, const Walls& walls) {
+void buildWallCandidates(double skin, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
+                         const Walls& walls, ThreadTeam* team) {
   const int n = spheres.count(), wall_count = walls.count();
   std::vector<int> old_sphere, old_wall;
   std::vector<Vec3> old_history;
@@ -51,11 +52,9 @@ void buildWallCandidates(const Model& m, double skin, const Bodies& bodies, cons
   // body's reach, with a margin for rounding) does not come within the skin of. Most bodies are far from
   // every wall, and their spheres are not tested.
   const int body_count = bodies.count();
-  const int nt = n >= kParallelItems ? m.threads : 1;
-  std::vector<std::vector<int>> block(nt);
-#pragma omp parallel num_threads(nt)
-  {
-    const int t = omp_get_thread_num();
+  const int members = membersFor(team, n >= kParallelItems);
+  std::vector<std::vector<int>> block(members);
+  forEachMember(team, members, [&](int t, int nt) {
     std::vector<int> near_walls;
     for (int b = static_cast<int>(std::int64_t(body_count) * t / nt),
              end = static_cast<int>(std::int64_t(body_count) * (t + 1) / nt);
@@ -73,7 +72,7 @@ void buildWallCandidates(const Model& m, double skin, const Bodies& bodies, cons
           if (gap < skin) block[t].push_back(i * wall_count + k);
         }
     }
-  }
+  });
   for (const auto& b : block)
     for (int code : b) {
       contacts.sphere.push_back(code / wall_count);
@@ -185,13 +184,17 @@ double adaptiveSkin(const Model& m, const ListSkin& skin, const Bodies& bodies) 
 }  // namespace
 
 void rebuildContactLists(const Model& m, ListSkin& skin, Bodies& bodies, Spheres& spheres, PairContacts& pairs,
-                         WallContacts& wall_contacts, Walls& walls, StepStats& stats) {
+                         WallContacts& wall_contacts, Walls& walls, StepStats& stats, ThreadTeam* team) {
   wrapPeriodicBodies(m.periodicity, bodies, spheres);
   skin.length = adaptiveSkin(m, skin, bodies);
   PairList list;
-  buildPairList(spheres.pos, spheres.radius, spheres.body, skin.length, m.threads, list, m.periodicity, &pairs.grid);
+  const ParallelRun on_team = [team](int members, const std::function<void(int)>& job) {
+    forEachMember(team, members, [&](int t, int) { job(t); });
+  };
+  buildPairList(spheres.pos, spheres.radius, spheres.body, skin.length, team ? team->size() : 1, on_team, list,
+                m.periodicity, &pairs.grid);
   std::vector<Vec3> history;
-  carryPairHistory(pairs.list, pairs.history, list, history, m.threads);
+  carryPairHistory(pairs.list, pairs.history, list, history, team);
   pairs.list = std::move(list);
   pairs.history = std::move(history);
   pairs.first.resize(pairs.size());
@@ -200,7 +203,7 @@ void rebuildContactLists(const Model& m, ListSkin& skin, Bodies& bodies, Spheres
     for (int p = pairs.list.row_start[i]; p < pairs.list.row_start[i + 1]; ++p) pairs.first[p] = i;
   preparePairs(spheres, pairs);
 
-  buildWallCandidates(m, skin.length, bodies, spheres, wall_contacts, walls);
+  buildWallCandidates(skin.length, bodies, spheres, wall_contacts, walls, team);
   buildIncidence(bodies, spheres, pairs, wall_contacts);
 
   spheres.pos_at_build = spheres.pos;

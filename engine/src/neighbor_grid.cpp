@@ -260,6 +260,17 @@ void assembleRows(int n, NeighborGrid& grid, PairList& out) {
 
 void buildPairList(const std::vector<Vec3>& position, const std::vector<double>& radius,
                    const std::vector<int>& owner, double skin, int threads, PairList& out,
+                   const Periodicity& periodicity, NeighborGrid* grid) {
+  const ParallelRun on_openmp = [](int members, const std::function<void(int)>& job) {
+#pragma omp parallel num_threads(members)
+    job(omp_get_thread_num());
+  };
+  buildPairList(position, radius, owner, skin, threads > 0 ? threads : omp_get_max_threads(), on_openmp, out,
+                periodicity, grid);
+}
+
+void buildPairList(const std::vector<Vec3>& position, const std::vector<double>& radius,
+                   const std::vector<int>& owner, double skin, int members, const ParallelRun& run, PairList& out,
                    const Periodicity& periodicity, NeighborGrid* kept_grid) {
   const int n = static_cast<int>(position.size());
   out.row_start.assign(n + 1, 0);
@@ -272,12 +283,10 @@ void buildPairList(const std::vector<Vec3>& position, const std::vector<double>&
   // Each thread takes a contiguous block of cells holding about n / nt spheres. Which pairs there are does not
   // depend on the blocks, and the rows are sorted, so the list is the same for any thread count.
   // Small lists are built on one thread: starting threads would cost more than the work.
-  const int nt = n < 4096 ? 1 : std::max(1, threads > 0 ? threads : omp_get_max_threads());
+  const int nt = n < 4096 ? 1 : std::max(1, members);
   grid.found.resize(nt);
   for (auto& block : grid.found) block.clear();
-#pragma omp parallel num_threads(nt)
-  {
-    const int t = omp_get_thread_num();
+  auto search = [&](int t) {
     auto slotOfSphere = [&](std::int64_t s) {
       return std::lower_bound(grid.cell_start.begin(), grid.cell_start.end() - 1, static_cast<int>(s)) - grid.cell_start.begin();
     };
@@ -287,7 +296,11 @@ void buildPairList(const std::vector<Vec3>& position, const std::vector<double>&
       findPairs<true>(grid, slot_begin, slot_end, skin, periodicity, grid.found[t]);
     else
       findPairs<false>(grid, slot_begin, slot_end, skin, periodicity, grid.found[t]);
-  }
+  };
+  if (nt == 1)
+    search(0);
+  else
+    run(nt, search);
   assembleRows(n, grid, out);
 }
 

@@ -39,7 +39,9 @@ struct WallGeometry {
   SinusoidalMotion motion;     ///< the wall's own motion
 
   /// Overlap of a sphere (centre c, radius r) with the wall moved by `shift`; `normal` from sphere to wall.
-  double overlap(const Vec3& shift, const Vec3& c, double r, Vec3& normal) const {
+  /// Always inlined: it is called per wall candidate in the force loop, where GCC's size limits may keep it
+  /// out of line.
+  [[gnu::always_inline]] double overlap(const Vec3& shift, const Vec3& c, double r, Vec3& normal) const {
     const Vec3 rel = c - point - shift;
     if (!cylinder) {
       normal = -direction;
@@ -251,8 +253,8 @@ void findActiveSpheres(const Bodies& bodies, Spheres& spheres, const PairContact
                        const WallContacts& wall_contacts);  // the active lists, after a list build
 bool listsNeedRebuild(const Spheres& spheres, const Walls& walls, double skin);  // may a gap have closed by the skin?
 void rebuildContactLists(const Model& model, ListSkin& skin, Bodies& bodies, Spheres& spheres, PairContacts& pairs,
-                         WallContacts& wall_contacts, Walls& walls, StepStats& stats);  // wrap periodic bodies,
-                                                                // new candidate lists, history carried over
+                         WallContacts& wall_contacts, Walls& walls, StepStats& stats,
+                         ThreadTeam* team);  // wrap periodic bodies, new candidate lists, history carried over
 void preparePairs(const Spheres& spheres, PairContacts& pairs);  // each pair's bodies; outputs sized, touching unknown
 void prepareWallContacts(const Spheres& spheres, WallContacts& contacts);  // each candidate's body; outputs sized,
                                                                          // touching unknown

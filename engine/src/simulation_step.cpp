@@ -17,13 +17,18 @@ void moveWalls(Walls& walls, double t) {
 
 namespace {
 
+// The team of the hot stages, made when they first run (threads > 1).
+void makeTeam(Simulation::State& s) {
+  if (!s.team && s.model.threads > 1) s.team = std::make_unique<ThreadTeam>(s.model.threads);
+}
+
 void rebuildIfNeeded(Simulation::State& s) {
   // Where `moved` holds only bounds that allow a rebuild, every sphere is placed and the exact displacement
   // decides, so the lists are rebuilt at exactly the steps they would be with every sphere placed each step.
   if (!s.spheres.moved_exact && (!s.list_current || listsNeedRebuild(s.spheres, s.walls, s.skin.length)))
     updateSpheres(s.bodies, s.spheres, s.team.get());
   if (s.list_current && !listsNeedRebuild(s.spheres, s.walls, s.skin.length)) return;
-  rebuildContactLists(s.model, s.skin, s.bodies, s.spheres, s.pairs, s.wall_contacts, s.walls, s.stats);
+  rebuildContactLists(s.model, s.skin, s.bodies, s.spheres, s.pairs, s.wall_contacts, s.walls, s.stats, s.team.get());
   s.list_current = true;
 }
 
@@ -40,7 +45,7 @@ void forces(Simulation::State& s, double kick_dt = 0) {
 void Simulation::step() {
   State& s = *s_;
   const double dt = s.model.settings.time_step;
-  if (!s.team && s.model.threads > 1) s.team = std::make_unique<ThreadTeam>(s.model.threads);
+  makeTeam(s);
   if (!s.forces_current) evaluateForces();  // first step, or the state was changed from outside
   kickDriftAndPlace(s.bodies, s.spheres, dt, s.team.get());  // v(t + dt/2), L(t + dt/2) from F(t), T(t); x(t + dt), q(t + dt); spheres follow
   s.time += dt;
@@ -52,6 +57,7 @@ void Simulation::step() {
 
 void Simulation::evaluateForces() {
   State& s = *s_;
+  makeTeam(s);
   updateSpheres(s.bodies, s.spheres, s.team.get());
   rebuildIfNeeded(s);
   forces(s);

@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "cubepack/types.hpp"
@@ -60,5 +61,15 @@ struct NeighborGrid {
 void buildPairList(const std::vector<Vec3>& position, const std::vector<double>& radius,
                    const std::vector<int>& owner, double skin, int threads, PairList& out,
                    const Periodicity& periodicity = {}, NeighborGrid* grid = nullptr);
+
+/// Runs job(member) for member = 0 .. members - 1, at once on threads of the caller's choosing, and returns
+/// when all are done.
+using ParallelRun = std::function<void(int members, const std::function<void(int member)>& job)>;
+
+/// The same list, the search shared among `members` (or done by one where the spheres are few) and run by
+/// `run`: a caller with threads of its own (the time step's team) runs it on them rather than on OpenMP's.
+void buildPairList(const std::vector<Vec3>& position, const std::vector<double>& radius,
+                   const std::vector<int>& owner, double skin, int members, const ParallelRun& run, PairList& out,
+                   const Periodicity& periodicity, NeighborGrid* grid);
 
 }  // namespace cubepack
