@@ -209,8 +209,10 @@ void rebuildContactLists(const Model& m, ListSkin& skin, Bodies& bodies, Spheres
   spheres.pos_at_build = spheres.pos;
   spheres.moved = SphereMotion{};
   spheres.moved_exact = true;
-  bodies.x_at_build = bodies.x;
-  bodies.q_at_build = bodies.q;
+  bodies.x_at_reference = bodies.x;
+  bodies.q_at_reference = bodies.q;
+  spheres.moved_at_reference = SphereMotion{};
+  spheres.moved_at_reference.add(Vec3::Zero());  // every displacement is zero at the build
   findActiveSpheres(bodies, spheres, pairs, wall_contacts);
   spheres.bounds_known = true;
   walls.shift_at_build = walls.shift;

@@ -87,7 +87,10 @@ void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, ThreadTeam* 
   });
   SphereMotion moved;  // min, max: the same for any split among threads
   for (int t = 0; t < members; ++t) moved.merge(slots[t].moved);
-  if (!bounds) moved.largest = std::sqrt(moved.largest);
+  if (bounds)
+    moved.offsetBy(spheres.moved_at_reference);  // the motion since the reference on top of that up to it
+  else
+    moved.largest = std::sqrt(moved.largest);
   spheres.moved = moved;
   spheres.moved_exact = !bounds;
 }

@@ -70,8 +70,8 @@ int Simulation::addBody(const BodyInit& body) {
   double reach = 0;
   for (int k = bodies.sphere_begin[b]; k < bodies.sphere_begin[b + 1]; ++k) reach = std::max(reach, spheres.local(k, body.shape).norm());
   bodies.reach.push_back(reach);
-  bodies.x_at_build.push_back(body.position);
-  bodies.q_at_build.push_back(Quat::Identity());
+  bodies.x_at_reference.push_back(body.position);
+  bodies.q_at_reference.push_back(Quat::Identity());
   spheres.bounds_known = false;
   for (std::size_t k = 0; k < t.radii.size(); ++k)
     if (t.surface[k]) {

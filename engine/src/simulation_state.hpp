@@ -82,8 +82,10 @@ struct Bodies {
   std::vector<Vec3> F_contact;     ///< contact part of F
   std::vector<int> sphere_begin{0};  ///< surface spheres of body b: sphere_begin[b] .. sphere_begin[b+1]-1
   std::vector<double> reach;       ///< largest distance of a surface sphere centre from the body's centre (m)
-  std::vector<Vec3> x_at_build;    ///< x when the lists were built
-  std::vector<Quat> q_at_build;    ///< q when the lists were built
+  // The poses at the reference: the last list build, or the last placement of every sphere since (at which the
+  // exact displacements since the build are known, Spheres::moved_at_reference).
+  std::vector<Vec3> x_at_reference;
+  std::vector<Quat> q_at_reference;
   // The contacts body b takes part in, incident[incident_start[b]] .. incident[incident_start[b+1]-1], in a
   // fixed order, so forces are summed the same way on any thread count: entry e >= 0 is pair e/2 on side e%2
   // (0: i, 1: j); e < 0 is wall contact -1-e.
@@ -113,6 +115,14 @@ struct SphereMotion {
     hi = hi.cwiseMax(o.hi);
   }
   bool empty() const { return lo.x() > hi.x(); }
+  /// Bounds of displacements that are one displacement of `reference` plus one of these: the sums of the
+  /// largest ones and of the boxes.
+  void offsetBy(const SphereMotion& reference) {
+    largest += reference.largest;
+    if (empty() || reference.empty()) return;
+    lo += reference.lo;
+    hi += reference.hi;
+  }
   /// Corner c (bit k: the high side along axis k) of the box (m).
   Vec3 corner(int c) const {
     Vec3 p;
@@ -135,13 +145,14 @@ struct Spheres {
   std::vector<Vec3> pos_at_build;   ///< centre when the lists were built
   SphereMotion moved;               ///< displacements since the lists were built, or bounds of them
   bool moved_exact = true;          ///< `moved` is exact, not a bound
+  SphereMotion moved_at_reference;  ///< the exact displacements since the build at the reference (Bodies)
   // The spheres in some candidate pair or wall candidate, by body: active[active_begin[b]] ..
   // active[active_begin[b+1]-1]. Between list builds only these are placed each step (the others cannot touch
-  // anything before the lists are rebuilt), and a bound of every sphere's displacement from the bodies' motion
-  // since the build says whether the exact displacement must be computed.
+  // anything before the lists are rebuilt), and a bound of every sphere's displacement (the exact one at the
+  // reference plus a bound from the bodies' motion since) says whether the exact displacement must be computed.
   std::vector<int> active_begin, active;
   std::vector<int> active_local;    ///< shape_local index of each entry of `active`
-  bool bounds_known = false;        ///< active lists and the bodies' poses at the build are set
+  bool bounds_known = false;        ///< active lists and the reference are set
   double min_radius = 1e300;        ///< smallest radius (m)
   double max_radius = 0;            ///< largest (m)
 

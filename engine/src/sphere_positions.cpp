@@ -24,11 +24,11 @@ void placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b, SphereMotion& m
   for (int a = spheres.active_begin[b]; a < spheres.active_begin[b + 1]; ++a) {
     spheres.pos[spheres.active[a]] = bodies.x[b] + R * spheres.shape_local[spheres.active_local[a]];
   }
-  // A sphere at distance l from the centre moves by at most |dx| + 2 sin(theta/2) l when the body moves by dx
-  // and turns by theta; sin(theta/2) is the length of the vector part of the turn's quaternion. The margin
-  // covers rounding.
-  const Quat turn = bodies.q_at_build[b].conjugate() * bodies.q[b];
-  const Vec3 shift = bodies.x[b] - bodies.x_at_build[b];
+  // Since the reference: a sphere at distance l from the centre moves by at most |dx| + 2 sin(theta/2) l when
+  // the body moves by dx and turns by theta; sin(theta/2) is the length of the vector part of the turn's
+  // quaternion. The margin covers rounding.
+  const Quat turn = bodies.q_at_reference[b].conjugate() * bodies.q[b];
+  const Vec3 shift = bodies.x[b] - bodies.x_at_reference[b];
   const double turned = 2 * turn.vec().norm() * bodies.reach[b];
   moved.largest = std::max(moved.largest, (shift.norm() + turned) * (1 + 1e-9) + 1e-12);
   moved.add(shift, turned * (1 + 1e-9) + 1e-12);
@@ -49,6 +49,11 @@ void updateSpheres(Bodies& bodies, Spheres& spheres, ThreadTeam* team) {
   moved.largest = std::sqrt(moved.largest);
   spheres.moved = moved;
   spheres.moved_exact = true;
+  // The new reference: the bounds of the coming steps start from these exact displacements, not from the
+  // build's poses, so that once they first allow a rebuild the next steps' do not all allow one too.
+  spheres.moved_at_reference = moved;
+  bodies.x_at_reference = bodies.x;
+  bodies.q_at_reference = bodies.q;
 }
 
 void findActiveSpheres(const Bodies& bodies, Spheres& spheres, const PairContacts& pairs,
