@@ -1,8 +1,7 @@
 // Verlet lists of element contacts: every sphere-sphere and sphere-wall pair whose gap is below the skin.
 // The lists stay valid until some gap may have closed by the skin; the tangential history of each pair is
-// carried into the new lists, keyed by the (sphere, sphere) or (sphere, wall) pair.
-#include <omp.h>
-
+// carried into the new lists, keyed by the (sphere, sphere) or (sphere, wall) pair. The shared parts of a build
+// run on the time step's team: OpenMP's threads would spin on after them, holding a core the team needs.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -15,23 +14,25 @@ namespace {
 
 // Carry the history of pairs present in both lists (rows sorted by partner, so a merge per row).
 void carryPairHistory(const PairList& old_pairs, const std::vector<Vec3>& old_history, const PairList& pairs,
-                      std::vector<Vec3>& history, int threads) {
+                      std::vector<Vec3>& history, ThreadTeam* team) {
   const int rows = static_cast<int>(pairs.row_start.size()) - 1;
   const int old_rows = static_cast<int>(old_pairs.row_start.size()) - 1;
+  const int common = std::min(rows, old_rows);
   history.assign(pairs.size(), Vec3::Zero());
-#pragma omp parallel for num_threads(threads) schedule(static) if (rows >= kParallelItems)
-  for (int i = 0; i < std::min(rows, old_rows); ++i) {
-    int a = old_pairs.row_start[i];
-    const int a_end = old_pairs.row_start[i + 1];
-    for (int b = pairs.row_start[i]; b < pairs.row_start[i + 1] && a < a_end; ++b) {
-      while (a < a_end && old_pairs.partner[a] < pairs.partner[b]) ++a;
-      if (a < a_end && old_pairs.partner[a] == pairs.partner[b]) history[b] = old_history[a];
+  forEachMember(team, membersFor(team, rows >= kParallelItems), [&](int t, int nt) {
+    for (int i = shareBegin(common, t, nt), end = shareBegin(common, t + 1, nt); i < end; ++i) {
+      int a = old_pairs.row_start[i];
+      const int a_end = old_pairs.row_start[i + 1];
+      for (int b = pairs.row_start[i]; b < pairs.row_start[i + 1] && a < a_end; ++b) {
+        while (a < a_end && old_pairs.partner[a] < pairs.partner[b]) ++a;
+        if (a < a_end && old_pairs.partner[a] == pairs.partner[b]) history[b] = old_history[a];
+      }
     }
-  }
+  });
 }
 
-void buildWallCandidates(const Model& m, double skin, const Spheres& spheres, WallContacts& contacts,
-                         const Walls& walls) {
+void buildWallCandidates(double skin, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
+                         const Walls& walls, ThreadTeam* team) {
   const int n = spheres.count(), wall_count = walls.count();
   std::vector<int> old_sphere, old_wall;
   std::vector<Vec3> old_history;
@@ -39,26 +40,39 @@ void buildWallCandidates(const Model& m, double skin, const Spheres& spheres, Wa
   old_wall.swap(contacts.wall);
   old_history.swap(contacts.history);
   if (wall_count == 0) {
+    contacts.body.clear();
     contacts.out.clear();
-    contacts.torques.clear();
     contacts.touching.clear();
     return;
   }
   const std::vector<Vec3>& shift = walls.shift;  // moveWalls
 
-  const int nt = n >= kParallelItems ? m.threads : 1;
-  std::vector<std::vector<int>> block(nt);
-#pragma omp parallel num_threads(nt)
-  {
-    const int t = omp_get_thread_num();
-    const int begin = static_cast<int>(std::int64_t(n) * t / nt), end = static_cast<int>(std::int64_t(n) * (t + 1) / nt);
-    for (int i = begin; i < end; ++i)
+  // Body by body: a wall's overlap grows by at most the distance moved, so no sphere of a body comes within the
+  // skin of a wall that a sphere as large as all of them at the body's centre (the largest radius plus the
+  // body's reach, with a margin for rounding) does not come within the skin of. Most bodies are far from
+  // every wall, and their spheres are not tested.
+  const int body_count = bodies.count();
+  const int members = membersFor(team, n >= kParallelItems);
+  std::vector<std::vector<int>> block(members);
+  forEachMember(team, members, [&](int t, int nt) {
+    std::vector<int> near_walls;
+    for (int b = static_cast<int>(std::int64_t(body_count) * t / nt),
+             end = static_cast<int>(std::int64_t(body_count) * (t + 1) / nt);
+         b < end; ++b) {
+      near_walls.clear();
+      const double body_radius = (bodies.reach[b] + spheres.max_radius) * (1 + 1e-9) + 1e-12;
       for (int k = 0; k < wall_count; ++k) {
         Vec3 normal;
-        const double gap = -walls.geometry[k].overlap(shift[k], spheres.pos[i], spheres.radius[i], normal);
-        if (gap < skin) block[t].push_back(i * wall_count + k);
+        if (-walls.geometry[k].overlap(shift[k], bodies.x[b], body_radius, normal) < skin) near_walls.push_back(k);
       }
-  }
+      for (int i = bodies.sphere_begin[b]; i < bodies.sphere_begin[b + 1]; ++i)
+        for (int k : near_walls) {
+          Vec3 normal;
+          const double gap = -walls.geometry[k].overlap(shift[k], spheres.pos[i], spheres.radius[i], normal);
+          if (gap < skin) block[t].push_back(i * wall_count + k);
+        }
+    }
+  });
   for (const auto& b : block)
     for (int code : b) {
       contacts.sphere.push_back(code / wall_count);
@@ -73,14 +87,16 @@ void buildWallCandidates(const Model& m, double skin, const Spheres& spheres, Wa
     if (a < old_sphere.size() && std::int64_t(old_sphere[a]) * wall_count + old_wall[a] == key)
       contacts.history[c] = old_history[a];
   }
-  prepareWallContacts(contacts);
+  prepareWallContacts(spheres, contacts);
 }
 
 }  // namespace
 
-void prepareWallContacts(WallContacts& contacts) {
+// As for pairs (preparePairs): a sphere's body is a load from anywhere in the sphere array.
+void prepareWallContacts(const Spheres& spheres, WallContacts& contacts) {
+  contacts.body.resize(contacts.size());
+  for (std::size_t c = 0; c < contacts.size(); ++c) contacts.body[c] = spheres.body[contacts.sphere[c]];
   contacts.out.assign(contacts.size(), ContactOutput{});
-  contacts.torques.assign(contacts.size(), ContactTorques{});
   contacts.touching.assign(contacts.size(), 1);
 }
 
@@ -90,7 +106,6 @@ void preparePairs(const Spheres& spheres, PairContacts& pairs) {
   pairs.bodies.resize(n);
   for (std::size_t p = 0; p < n; ++p) pairs.bodies[p] = {spheres.body[pairs.first[p]], spheres.body[pairs.list.partner[p]]};
   pairs.out.assign(n, ContactOutput{});  // nothing of the last lists' contacts is left to read
-  pairs.torques.assign(n, ContactTorques{});
   pairs.touching.assign(n, 1);
 }
 
@@ -169,13 +184,17 @@ double adaptiveSkin(const Model& m, const ListSkin& skin, const Bodies& bodies) 
 }  // namespace
 
 void rebuildContactLists(const Model& m, ListSkin& skin, Bodies& bodies, Spheres& spheres, PairContacts& pairs,
-                         WallContacts& wall_contacts, Walls& walls, StepStats& stats) {
+                         WallContacts& wall_contacts, Walls& walls, StepStats& stats, ThreadTeam* team) {
   wrapPeriodicBodies(m.periodicity, bodies, spheres);
   skin.length = adaptiveSkin(m, skin, bodies);
   PairList list;
-  buildPairList(spheres.pos, spheres.radius, spheres.body, skin.length, m.threads, list, m.periodicity, &pairs.grid);
+  const ParallelRun on_team = [team](int members, const std::function<void(int)>& job) {
+    forEachMember(team, members, [&](int t, int) { job(t); });
+  };
+  buildPairList(spheres.pos, spheres.radius, spheres.body, skin.length, team ? team->size() : 1, on_team, list,
+                m.periodicity, &pairs.grid);
   std::vector<Vec3> history;
-  carryPairHistory(pairs.list, pairs.history, list, history, m.threads);
+  carryPairHistory(pairs.list, pairs.history, list, history, team);
   pairs.list = std::move(list);
   pairs.history = std::move(history);
   pairs.first.resize(pairs.size());
@@ -184,14 +203,16 @@ void rebuildContactLists(const Model& m, ListSkin& skin, Bodies& bodies, Spheres
     for (int p = pairs.list.row_start[i]; p < pairs.list.row_start[i + 1]; ++p) pairs.first[p] = i;
   preparePairs(spheres, pairs);
 
-  buildWallCandidates(m, skin.length, spheres, wall_contacts, walls);
+  buildWallCandidates(skin.length, bodies, spheres, wall_contacts, walls, team);
   buildIncidence(bodies, spheres, pairs, wall_contacts);
 
   spheres.pos_at_build = spheres.pos;
   spheres.moved = SphereMotion{};
   spheres.moved_exact = true;
-  bodies.x_at_build = bodies.x;
-  bodies.q_at_build = bodies.q;
+  bodies.x_at_reference = bodies.x;
+  bodies.q_at_reference = bodies.q;
+  spheres.moved_at_reference = SphereMotion{};
+  spheres.moved_at_reference.add(Vec3::Zero());  // every displacement is zero at the build
   findActiveSpheres(bodies, spheres, pairs, wall_contacts);
   spheres.bounds_known = true;
   walls.shift_at_build = walls.shift;

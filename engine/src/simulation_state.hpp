@@ -17,22 +17,17 @@ struct ContactOutput {
   double overlap = 0;            ///< > 0 while touching (m)
 };
 
-/// A touching contact as the per-body sums of several threads read it back: its index and its bodies.
-struct TouchingContact {
-  long index;
-  int body_i, body_j;  ///< body_j unused for walls
+/// What one touching contact adds to one of its bodies, as the per-body sums of several threads read it back.
+struct BodyShare {
+  int body;
+  Vec3 force;   ///< (N)
+  Vec3 torque;  ///< about the body's centre (N m)
 };
 
-/// One team member's touching contacts, on a cache line of its own: members append to theirs at once.
-struct alignas(64) TouchingList {
-  std::vector<TouchingContact> items;
-};
-
-/// The torques of one contact about its bodies' centres, kept only for the per-body sums of several threads
-/// (contact_forces.cpp); one thread adds them into the sums as they are computed.
-struct ContactTorques {
-  Vec3 torque_i = Vec3::Zero();  ///< on body i (N m)
-  Vec3 torque_j = Vec3::Zero();  ///< on body j (N m); unused for walls
+/// One team member's shares of the contacts it evaluated, in index order, one list for each member that sums
+/// bodies (to[u]: the shares of member u's bodies), on cache lines of their own: members append at once.
+struct alignas(64) ContactShares {
+  std::vector<std::vector<BodyShare>> to;
 };
 
 /// A wall of either kind, as the contact stages see it.
@@ -44,7 +39,9 @@ struct WallGeometry {
   SinusoidalMotion motion;     ///< the wall's own motion
 
   /// Overlap of a sphere (centre c, radius r) with the wall moved by `shift`; `normal` from sphere to wall.
-  double overlap(const Vec3& shift, const Vec3& c, double r, Vec3& normal) const {
+  /// Always inlined: it is called per wall candidate in the force loop, where GCC's size limits may keep it
+  /// out of line.
+  [[gnu::always_inline]] double overlap(const Vec3& shift, const Vec3& c, double r, Vec3& normal) const {
     const Vec3 rel = c - point - shift;
     if (!cylinder) {
       normal = -direction;
@@ -85,8 +82,10 @@ struct Bodies {
   std::vector<Vec3> F_contact;     ///< contact part of F
   std::vector<int> sphere_begin{0};  ///< surface spheres of body b: sphere_begin[b] .. sphere_begin[b+1]-1
   std::vector<double> reach;       ///< largest distance of a surface sphere centre from the body's centre (m)
-  std::vector<Vec3> x_at_build;    ///< x when the lists were built
-  std::vector<Quat> q_at_build;    ///< q when the lists were built
+  // The poses at the reference: the last list build, or the last placement of every sphere since (at which the
+  // exact displacements since the build are known, Spheres::moved_at_reference).
+  std::vector<Vec3> x_at_reference;
+  std::vector<Quat> q_at_reference;
   // The contacts body b takes part in, incident[incident_start[b]] .. incident[incident_start[b+1]-1], in a
   // fixed order, so forces are summed the same way on any thread count: entry e >= 0 is pair e/2 on side e%2
   // (0: i, 1: j); e < 0 is wall contact -1-e.
@@ -116,6 +115,14 @@ struct SphereMotion {
     hi = hi.cwiseMax(o.hi);
   }
   bool empty() const { return lo.x() > hi.x(); }
+  /// Bounds of displacements that are one displacement of `reference` plus one of these: the sums of the
+  /// largest ones and of the boxes.
+  void offsetBy(const SphereMotion& reference) {
+    largest += reference.largest;
+    if (empty() || reference.empty()) return;
+    lo += reference.lo;
+    hi += reference.hi;
+  }
   /// Corner c (bit k: the high side along axis k) of the box (m).
   Vec3 corner(int c) const {
     Vec3 p;
@@ -138,13 +145,14 @@ struct Spheres {
   std::vector<Vec3> pos_at_build;   ///< centre when the lists were built
   SphereMotion moved;               ///< displacements since the lists were built, or bounds of them
   bool moved_exact = true;          ///< `moved` is exact, not a bound
+  SphereMotion moved_at_reference;  ///< the exact displacements since the build at the reference (Bodies)
   // The spheres in some candidate pair or wall candidate, by body: active[active_begin[b]] ..
   // active[active_begin[b+1]-1]. Between list builds only these are placed each step (the others cannot touch
-  // anything before the lists are rebuilt), and a bound of every sphere's displacement from the bodies' motion
-  // since the build says whether the exact displacement must be computed.
+  // anything before the lists are rebuilt), and a bound of every sphere's displacement (the exact one at the
+  // reference plus a bound from the bodies' motion since) says whether the exact displacement must be computed.
   std::vector<int> active_begin, active;
   std::vector<int> active_local;    ///< shape_local index of each entry of `active`
-  bool bounds_known = false;        ///< active lists and the bodies' poses at the build are set
+  bool bounds_known = false;        ///< active lists and the reference are set
   double min_radius = 1e300;        ///< smallest radius (m)
   double max_radius = 0;            ///< largest (m)
 
@@ -160,8 +168,7 @@ struct PairContacts {
   std::vector<std::array<int, 2>> bodies;  ///< the bodies of each pair's spheres, read with the pair in order
   std::vector<Vec3> history;        ///< tangential displacement (m)
   std::vector<ContactOutput> out;   ///< valid where `touching`
-  std::vector<ContactTorques> torques;  ///< valid where `touching`, after a force evaluation on several threads
-  std::vector<TouchingList> touched;  ///< per team member, its touching pairs in index order
+  std::vector<ContactShares> shares;  ///< per team member, after a force evaluation on several threads
   std::vector<unsigned char> touching;  ///< touching at the last force evaluation (1 after a list build: unknown)
   std::vector<double> damping;      ///< dashpot share in its body pair (pair damping scope; pair_damping.cpp)
   NeighborGrid grid;                ///< the neighbour search's arrays, kept for the next list build
@@ -172,10 +179,10 @@ struct PairContacts {
 /// Sphere-wall candidates, index c, sorted by sphere then wall.
 struct WallContacts {
   std::vector<int> sphere, wall;
+  std::vector<int> body;            ///< the body of each candidate's sphere, read with the candidate in order
   std::vector<Vec3> history;        ///< tangential displacement (m)
   std::vector<ContactOutput> out;   ///< valid where `touching`
-  std::vector<ContactTorques> torques;  ///< as PairContacts::torques
-  std::vector<TouchingList> touched;  ///< as PairContacts::touched
+  std::vector<ContactShares> shares;  ///< as PairContacts::shares
   std::vector<unsigned char> touching;  ///< touching at the last force evaluation (1 after a list build: unknown)
   std::vector<double> damping;      ///< dashpot share in its body-wall pair (pair damping scope)
 
@@ -257,10 +264,11 @@ void findActiveSpheres(const Bodies& bodies, Spheres& spheres, const PairContact
                        const WallContacts& wall_contacts);  // the active lists, after a list build
 bool listsNeedRebuild(const Spheres& spheres, const Walls& walls, double skin);  // may a gap have closed by the skin?
 void rebuildContactLists(const Model& model, ListSkin& skin, Bodies& bodies, Spheres& spheres, PairContacts& pairs,
-                         WallContacts& wall_contacts, Walls& walls, StepStats& stats);  // wrap periodic bodies,
-                                                                // new candidate lists, history carried over
+                         WallContacts& wall_contacts, Walls& walls, StepStats& stats,
+                         ThreadTeam* team);  // wrap periodic bodies, new candidate lists, history carried over
 void preparePairs(const Spheres& spheres, PairContacts& pairs);  // each pair's bodies; outputs sized, touching unknown
-void prepareWallContacts(WallContacts& contacts);  // outputs sized, touching unknown
+void prepareWallContacts(const Spheres& spheres, WallContacts& contacts);  // each candidate's body; outputs sized,
+                                                                         // touching unknown
 void buildIncidence(Bodies& bodies, const Spheres& spheres, const PairContacts& pairs,
                     const WallContacts& wall_contacts);  // each body's contacts in a fixed order
 // With the pair damping scope: each contact's share of its body pair's dashpot, from the current overlaps.
