@@ -23,12 +23,7 @@ struct ContactSink {
   int bodies = 0;                   ///< the number of bodies the members share (several threads)
 
   void add(int body, const Vec3& f, const Vec3& t) const {
-    shares->to[memberOf(body)].push_back({body, f, t});
-  }
-  // The u with shareBegin(bodies, u, members) <= body < shareBegin(bodies, u + 1, members).
-  int memberOf(int body) const {
-    const long members = static_cast<long>(shares->to.size());
-    return static_cast<int>(((body + 1L) * members + bodies - 1) / bodies - 1);
+    shares->to[shareOf(bodies, body, static_cast<int>(shares->to.size()))].push_back({body, f, t});
   }
 };
 

@@ -56,9 +56,7 @@ void buildWallCandidates(double skin, const Bodies& bodies, const Spheres& spher
   std::vector<std::vector<int>> block(members);
   forEachMember(team, members, [&](int t, int nt) {
     std::vector<int> near_walls;
-    for (int b = static_cast<int>(std::int64_t(body_count) * t / nt),
-             end = static_cast<int>(std::int64_t(body_count) * (t + 1) / nt);
-         b < end; ++b) {
+    for (int b = shareBegin(body_count, t, nt), end = shareBegin(body_count, t + 1, nt); b < end; ++b) {
       near_walls.clear();
       const double body_radius = (bodies.reach[b] + spheres.max_radius) * (1 + 1e-9) + 1e-12;
       for (int k = 0; k < wall_count; ++k) {

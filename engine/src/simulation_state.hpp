@@ -250,6 +250,8 @@ void forEachMember(ThreadTeam* team, int members, Job&& job) {
 
 /// Member t's share [begin, end) of n items split evenly among `members`.
 inline long shareBegin(long n, int t, int members) { return n * t / members; }
+/// The member whose share holds item i: the t with shareBegin(n, t) <= i < shareBegin(n, t + 1).
+inline int shareOf(long n, long i, int members) { return static_cast<int>(((i + 1) * members + n - 1) / n - 1); }
 
 // Stages of the time step (docs/step.md), each in its own file; each names the groups it reads (const) and
 // writes.
