@@ -6,6 +6,9 @@
 BUILD_DIR ?= build
 ASAN_DIR ?= build-asan
 JOBS ?= $(shell nproc)
+# Tests run four at a time on any machine: most of them wait on a server, a child process or a socket (the
+# Release suite used 0.9 cores at two at a time), so more of them at once than cores shortens the run.
+TEST_JOBS ?= 4
 # Tests whose name matches this are skipped in the sanitizer build: the slow ones, and those that drive a real
 # one-node Slurm cluster (their waits are set for the Release build's speed; the Slurm parts' own tests still
 # run there).
@@ -30,7 +33,7 @@ run: configure
 	./$(BUILD_DIR)/cli/cubepack run examples/default.json --out runs/default
 
 test: build
-	ctest --test-dir $(BUILD_DIR) --output-on-failure -j2
+	ctest --test-dir $(BUILD_DIR) --output-on-failure -j$(TEST_JOBS)
 	$(MAKE) test-asan
 
 # AddressSanitizer + UndefinedBehaviorSanitizer build and its tests, without the slow ones.
@@ -38,7 +41,7 @@ test-asan: setup
 	cmake -S . -B $(ASAN_DIR) -DCUBEPACK_SANITIZE=ON -DCUBEPACK_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 	  "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1"
 	cmake --build $(ASAN_DIR) -j$(JOBS)
-	ctest --test-dir $(ASAN_DIR) --output-on-failure -j2 -E '$(ASAN_EXCLUDE)'
+	ctest --test-dir $(ASAN_DIR) --output-on-failure -j$(TEST_JOBS) -E '$(ASAN_EXCLUDE)'
 
 bench: build
 	./bench/run.sh
