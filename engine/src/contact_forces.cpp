@@ -14,16 +14,24 @@ namespace cubepack {
 namespace {
 
 // Where each evaluated contact goes besides its output and history: on one thread straight into the bodies'
-// contact force and torque sums; on several, into this member's lists of shares, one for each member that sums
-// bodies (member u sums the bodies of shareBegin's share u).
+// contact force and torque sums; on several, into the sums of this member's bodies whose terms all come from
+// its own contacts, and into this member's lists of shares for every other body, one list for each member that
+// sums bodies (MemberShares).
 struct ContactSink {
-  Vec3* force = nullptr;   ///< the sums (one thread), or null
+  Vec3* force = nullptr;   ///< the sums
   Vec3* torque = nullptr;
-  ContactShares* shares = nullptr;  ///< this member's (several threads)
-  int bodies = 0;                   ///< the number of bodies the members share (several threads)
+  ContactShares* shares = nullptr;     ///< this member's (several threads), or null
+  const MemberShares* split = nullptr;  ///< (several threads)
+  int member = 0;
 
   void add(int body, const Vec3& f, const Vec3& t) const {
-    shares->to[shareOf(bodies, body, static_cast<int>(shares->to.size()))].push_back({body, f, t});
+    const int u = split->owner[body];
+    if (u == member && !split->mixed[body]) {
+      force[body] += f;
+      torque[body] += t;
+    } else {
+      shares->to[u].push_back({body, f, t});
+    }
   }
 };
 
@@ -62,7 +70,7 @@ struct LaneBatch {
         history[index[slot]] = Vec3(k[g].tx[l], k[g].ty[l], k[g].tz[l]);
         const Vec3 torque_i = arm_i[slot].cross(force) + rolling;
         const Vec3 torque_j = two_bodies ? Vec3(-arm_j[slot].cross(force) - rolling) : Vec3::Zero();
-        if (sink.force) {
+        if (!sink.shares) {
           sink.force[body_i[slot]] += force;
           sink.torque[body_i[slot]] += torque_i;
           if (two_bodies) {
@@ -201,20 +209,51 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
   batch.flush(m.wall_pair, dt, contacts.out, contacts.history, false);
 }
 
-// Member u's bodies [lo, hi): their sums from the shares every member listed for u, pairs before walls and
-// members in turn, which is the order one thread adds them in.
-void sumBodies(Bodies& bodies, const PairContacts& pairs, const WallContacts& wall_contacts, int members, int u,
-               int lo, int hi) {
-  for (int b = lo; b < hi; ++b) {
-    bodies.F_contact[b].setZero();
-    bodies.T[b].setZero();
-  }
+// Member u's mixed bodies: their sums from the shares every member listed for u, pairs before walls and members
+// in turn, which is the order one thread adds them in (the sums of its bodies were zeroed before the laws).
+void sumBodies(Bodies& bodies, const PairContacts& pairs, const WallContacts& wall_contacts, int members, int u) {
   for (const std::vector<ContactShares>* shares : {&pairs.shares, &wall_contacts.shares})
     for (int t = 0; t < members; ++t)
       for (const BodyShare& share : (*shares)[t].to[u]) {
         bodies.F_contact[share.body] += share.force;
         bodies.T[share.body] += share.torque;
       }
+}
+
+// The members' shares of the bodies and contacts for the current lists: the bodies split where the pairs split
+// evenly by count, each member's contacts those of its bodies, and the bodies that take terms from an earlier
+// member's pairs marked (a pair's second body never comes before its first, so no later member's).
+void shareByBody(const PairContacts& pairs, const WallContacts& wall_contacts, int n, int members, MemberShares& split) {
+  const long pair_count = static_cast<long>(pairs.size()), wall_count = static_cast<long>(wall_contacts.size());
+  split.members = members;
+  split.pair_count = pair_count;
+  split.wall_count = wall_count;
+  split.body_count = n;
+  split.body_start.assign(members + 1, n);
+  split.pair_start.assign(members + 1, pair_count);
+  split.wall_start.assign(members + 1, wall_count);
+  split.body_start[0] = 0;
+  split.pair_start[0] = 0;
+  split.wall_start[0] = 0;
+  for (int t = 1; t < members; ++t) {
+    const long even = shareBegin(pair_count, t, members);
+    const int body = pair_count > 0 ? (even < pair_count ? pairs.bodies[even][0] : n) : static_cast<int>(shareBegin(n, t, members));
+    split.body_start[t] = std::max(split.body_start[t - 1], body);
+    const int from = split.body_start[t];
+    split.pair_start[t] = std::partition_point(pairs.bodies.begin(), pairs.bodies.end(),
+                                               [from](const std::array<int, 2>& b) { return b[0] < from; }) -
+                          pairs.bodies.begin();
+    split.wall_start[t] = std::partition_point(wall_contacts.body.begin(), wall_contacts.body.end(),
+                                               [from](int b) { return b < from; }) -
+                          wall_contacts.body.begin();
+  }
+  split.owner.resize(n);
+  for (int t = 0; t < members; ++t)
+    for (int b = split.body_start[t]; b < split.body_start[t + 1]; ++b) split.owner[b] = t;
+  split.mixed.assign(n, 0);
+  for (int t = 0; t + 1 < members; ++t)
+    for (long p = split.pair_start[t]; p < split.pair_start[t + 1]; ++p)
+      if (split.owner[pairs.bodies[p][1]] != t) split.mixed[pairs.bodies[p][1]] = 1;
 }
 
 }  // namespace
@@ -235,7 +274,7 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
   if (members == 1) {
     std::fill(bodies.F_contact.begin(), bodies.F_contact.end(), Vec3::Zero());
     std::fill(bodies.T.begin(), bodies.T.end(), Vec3::Zero());
-    const ContactSink sums{bodies.F_contact.data(), bodies.T.data(), nullptr};
+    const ContactSink sums{bodies.F_contact.data(), bodies.T.data()};
     double largest = 0;
     sphereSphereForces(m, bodies, spheres, pairs, 0, pair_count, largest, sums);
     sphereWallForces(m, bodies, spheres, wall_contacts, walls, 0, wall_count, largest, sums);
@@ -250,23 +289,32 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
     }
     return bad;
   }
-  // One team for the whole stage: the contact laws of pairs and walls (no barrier between them), one barrier,
-  // then each member's share of the bodies: their sums, kicks and checks.
+  // One team for the whole stage: each member zeroes its bodies' sums and evaluates the laws of its pairs and
+  // walls (no barrier between them), one barrier, then each member sums its mixed bodies from the lists, kicks
+  // and checks its bodies.
+  MemberShares& split = pairs.member_shares;
+  if (split.members != members || split.pair_count != pair_count || split.wall_count != wall_count ||
+      split.body_count != n)
+    shareByBody(pairs, wall_contacts, n, members, split);
   pairs.shares.resize(members);
   wall_contacts.shares.resize(members);
   forEachMember(team, members, [&](int t, int nt) {
+    const int lo = split.body_start[t], hi = split.body_start[t + 1];
+    for (int b = lo; b < hi; ++b) {
+      bodies.F_contact[b].setZero();
+      bodies.T[b].setZero();
+    }
     double largest = 0;
     for (ContactShares* shares : {&pairs.shares[t], &wall_contacts.shares[t]}) {
       shares->to.resize(nt);
       for (std::vector<BodyShare>& list : shares->to) list.clear();
     }
-    sphereSphereForces(m, bodies, spheres, pairs, shareBegin(pair_count, t, nt), shareBegin(pair_count, t + 1, nt),
-                       largest, ContactSink{nullptr, nullptr, &pairs.shares[t], n});
-    sphereWallForces(m, bodies, spheres, wall_contacts, walls, shareBegin(wall_count, t, nt),
-                     shareBegin(wall_count, t + 1, nt), largest, ContactSink{nullptr, nullptr, &wall_contacts.shares[t], n});
+    sphereSphereForces(m, bodies, spheres, pairs, split.pair_start[t], split.pair_start[t + 1], largest,
+                       ContactSink{bodies.F_contact.data(), bodies.T.data(), &pairs.shares[t], &split, t});
+    sphereWallForces(m, bodies, spheres, wall_contacts, walls, split.wall_start[t], split.wall_start[t + 1], largest,
+                     ContactSink{bodies.F_contact.data(), bodies.T.data(), &wall_contacts.shares[t], &split, t});
     team->barrier();
-    const int lo = shareBegin(n, t, nt), hi = shareBegin(n, t + 1, nt);
-    sumBodies(bodies, pairs, wall_contacts, nt, t, lo, hi);
+    sumBodies(bodies, pairs, wall_contacts, nt, t);
     int bad = n;
     for (int b = lo; b < hi; ++b) {
       bodies.F[b] = bodies.F_contact[b] + m.settings.gravity / bodies.inv_mass[b];

@@ -105,6 +105,7 @@ void preparePairs(const Spheres& spheres, PairContacts& pairs) {
   for (std::size_t p = 0; p < n; ++p) pairs.bodies[p] = {spheres.body[pairs.first[p]], spheres.body[pairs.list.partner[p]]};
   pairs.out.assign(n, ContactOutput{});  // nothing of the last lists' contacts is left to read
   pairs.touching.assign(n, 1);
+  pairs.member_shares.members = 0;  // worked out again for these lists
 }
 
 // For each body, its contact entries in a fixed order (pairs by index, then walls): a counting sort.

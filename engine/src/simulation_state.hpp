@@ -161,6 +161,22 @@ struct Spheres {
   const Vec3& local(int k, int shape) const { return shape_local[shape_local_begin[shape] + element[k]]; }
 };
 
+/// Which member of the team evaluates which contacts and sums which bodies in a force evaluation on several
+/// threads: member t sums bodies body_start[t] .. body_start[t+1]-1 and evaluates the pairs whose first body is
+/// one of them and the wall candidates of them (pair_start, wall_start: the lists are in order of their first
+/// sphere, so of its body). A body's terms then come from its own member's contacts, which that member adds in
+/// the order one thread would, unless some come from an earlier member's pairs (the body is `mixed`): all terms
+/// of those go through the members' lists of shares, summed after a barrier in that order again.
+struct MemberShares {
+  int members = 0;                   ///< 0: not worked out for the current lists
+  long pair_count = -1, wall_count = -1;
+  int body_count = -1;
+  std::vector<int> body_start;
+  std::vector<long> pair_start, wall_start;
+  std::vector<int> owner;            ///< the member that sums body b
+  std::vector<unsigned char> mixed;  ///< body b takes terms from another member's pairs
+};
+
 /// Sphere-sphere candidate pairs (within the skin), index p, with their tangential history and outputs.
 struct PairContacts {
   PairList list;                    ///< second sphere of each pair: list.partner[p]; rows by first sphere
@@ -169,6 +185,7 @@ struct PairContacts {
   std::vector<Vec3> history;        ///< tangential displacement (m)
   std::vector<ContactOutput> out;   ///< valid where `touching`
   std::vector<ContactShares> shares;  ///< per team member, after a force evaluation on several threads
+  MemberShares member_shares;       ///< of these pairs and the wall candidates (several threads)
   std::vector<unsigned char> touching;  ///< touching at the last force evaluation (1 after a list build: unknown)
   std::vector<double> damping;      ///< dashpot share in its body pair (pair damping scope; pair_damping.cpp)
   NeighborGrid grid;                ///< the neighbour search's arrays, kept for the next list build
@@ -250,8 +267,6 @@ void forEachMember(ThreadTeam* team, int members, Job&& job) {
 
 /// Member t's share [begin, end) of n items split evenly among `members`.
 inline long shareBegin(long n, int t, int members) { return n * t / members; }
-/// The member whose share holds item i: the t with shareBegin(n, t) <= i < shareBegin(n, t + 1).
-inline int shareOf(long n, long i, int members) { return static_cast<int>(((i + 1) * members + n - 1) / n - 1); }
 
 // Stages of the time step (docs/step.md), each in its own file; each names the groups it reads (const) and
 // writes.
