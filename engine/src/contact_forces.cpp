@@ -58,6 +58,19 @@ struct LaneBatch {
     if (count == 0) return;
     const int groups = (count + 3) / 4;
     if (count % 4) k[groups - 1].pad(count % 4);
+    // One loop for each kind of sink: with the test inside it, the compiler merged the two ways of adding into
+    // one slower for both.
+    if (sink.shares)
+      evaluateAndAdd<true>(groups, law, dt, out, history, two_bodies);
+    else
+      evaluateAndAdd<false>(groups, law, dt, out, history, two_bodies);
+    count = 0;
+  }
+
+  template <bool kSeveralThreads>
+  [[gnu::always_inline]] void evaluateAndAdd(int groups, const PairParameters& law, double dt,
+                                             std::vector<ContactOutput>& out, std::vector<Vec3>& history,
+                                             bool two_bodies) {
     for (int g = 0; g < groups; ++g) {
       ContactLanesOut f;
       evaluateContactLanes(k[g], law, dt, f);
@@ -70,7 +83,7 @@ struct LaneBatch {
         history[index[slot]] = Vec3(k[g].tx[l], k[g].ty[l], k[g].tz[l]);
         const Vec3 torque_i = arm_i[slot].cross(force) + rolling;
         const Vec3 torque_j = two_bodies ? Vec3(-arm_j[slot].cross(force) - rolling) : Vec3::Zero();
-        if (!sink.shares) {
+        if constexpr (!kSeveralThreads) {
           sink.force[body_i[slot]] += force;
           sink.torque[body_i[slot]] += torque_i;
           if (two_bodies) {
@@ -84,7 +97,6 @@ struct LaneBatch {
         }
       }
     }
-    count = 0;
   }
 };
 
