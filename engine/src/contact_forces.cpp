@@ -238,9 +238,6 @@ void sumBodies(Bodies& bodies, const PairContacts& pairs, const WallContacts& wa
 void shareByBody(const PairContacts& pairs, const WallContacts& wall_contacts, int n, int members, MemberShares& split) {
   const long pair_count = static_cast<long>(pairs.size()), wall_count = static_cast<long>(wall_contacts.size());
   split.members = members;
-  split.pair_count = pair_count;
-  split.wall_count = wall_count;
-  split.body_count = n;
   split.body_start.assign(members + 1, n);
   split.pair_start.assign(members + 1, pair_count);
   split.wall_start.assign(members + 1, wall_count);
@@ -249,7 +246,7 @@ void shareByBody(const PairContacts& pairs, const WallContacts& wall_contacts, i
   split.wall_start[0] = 0;
   for (int t = 1; t < members; ++t) {
     const long even = shareBegin(pair_count, t, members);
-    const int body = pair_count > 0 ? (even < pair_count ? pairs.bodies[even][0] : n) : static_cast<int>(shareBegin(n, t, members));
+    const int body = pair_count > 0 ? pairs.bodies[even][0] : static_cast<int>(shareBegin(n, t, members));
     split.body_start[t] = std::max(split.body_start[t - 1], body);
     const int from = split.body_start[t];
     split.pair_start[t] = std::partition_point(pairs.bodies.begin(), pairs.bodies.end(),
@@ -305,9 +302,7 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
   // walls (no barrier between them), one barrier, then each member sums its mixed bodies from the lists, kicks
   // and checks its bodies.
   MemberShares& split = pairs.member_shares;
-  if (split.members != members || split.pair_count != pair_count || split.wall_count != wall_count ||
-      split.body_count != n)
-    shareByBody(pairs, wall_contacts, n, members, split);
+  if (split.members != members) shareByBody(pairs, wall_contacts, n, members, split);
   pairs.shares.resize(members);
   wall_contacts.shares.resize(members);
   forEachMember(team, members, [&](int t, int nt) {

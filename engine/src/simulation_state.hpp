@@ -168,9 +168,7 @@ struct Spheres {
 /// the order one thread would, unless some come from an earlier member's pairs (the body is `mixed`): all terms
 /// of those go through the members' lists of shares, summed after a barrier in that order again.
 struct MemberShares {
-  int members = 0;                   ///< 0: not worked out for the current lists
-  long pair_count = -1, wall_count = -1;
-  int body_count = -1;
+  int members = 0;                   ///< 0: not worked out for the current lists (every list build resets it)
   std::vector<int> body_start;
   std::vector<long> pair_start, wall_start;
   std::vector<int> owner;            ///< the member that sums body b
