@@ -6,9 +6,9 @@
 BUILD_DIR ?= build
 ASAN_DIR ?= build-asan
 JOBS ?= $(shell nproc)
-# Tests run four at a time on any machine: most of them wait on a server, a child process or a socket (the
-# Release suite used 0.9 cores at two at a time), so more of them at once than cores shortens the run.
-TEST_JOBS ?= 4
+# Tests run two at a time. Most of them wait on a server, a child process or a socket, so four at a time is
+# faster, but at four a killed-server study test missed the checkpoint it waits for (the member ended first).
+TEST_JOBS ?= 2
 # Tests whose name matches this are skipped in the sanitizer build: the slow ones, and those that drive a real
 # one-node Slurm cluster (their waits are set for the Release build's speed; the Slurm parts' own tests still
 # run there).
