@@ -6,9 +6,9 @@
 BUILD_DIR ?= build
 ASAN_DIR ?= build-asan
 JOBS ?= $(shell nproc)
-# Tests run two at a time. Most of them wait on a server, a child process or a socket, so four at a time is
-# faster, but at four a killed-server study test once never saw the checkpoint it waits for.
-TEST_JOBS ?= 2
+# Tests run four at a time: most of them wait on a server, a child process or a socket, so two at a time
+# leaves a core idle.
+TEST_JOBS ?= 4
 # Tests whose name matches this are skipped in the sanitizer build: the slow ones, and those that drive a real
 # one-node Slurm cluster (their waits are set for the Release build's speed; the Slurm parts' own tests still
 # run there).

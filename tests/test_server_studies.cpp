@@ -236,7 +236,10 @@ TEST_F(ServerStudies, CancelStopsTheQueuedAndRunningMembersAtOnceSlow) {
 
 TEST_F(ServerStudies, AKilledServerTakesTheStudyUpAgainAndEndsWithTheSameTablesSlow) {
   json study = twoMemberStudy();
-  study["base"]["output"]["checkpoint_every"] = 0.2;
+  // Long enough members that the first writes several checkpoints before it ends, however fast the machine:
+  // at 2 cycles a member took 0.1 s on an idle core and ended before its first checkpoint.
+  study["base"]["vibration"]["cycles"] = 60;
+  study["base"]["output"]["checkpoint_every"] = 0.1;
   const std::string reference = cliMembersTable(study);
 
   std::string id, first;
