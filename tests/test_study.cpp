@@ -280,7 +280,7 @@ TEST(Study, ExampleStudiesReadAndExpand) {
     EXPECT_GE(study.members.size(), 3u) << entry.path();
     ++studies;
   }
-  EXPECT_EQ(studies, 18);
+  EXPECT_EQ(studies, 19);
 }
 
 // ---- the command ----
