@@ -15,6 +15,7 @@
 #include "cli_support.hpp"
 #include "cubepack/jobs/study_config.hpp"
 #include "cubepack/jobs/study_results.hpp"
+#include "cubepack/jobs/study_runner.hpp"
 #include "cubepack/vibrated_packing.hpp"
 
 namespace cubepack {
@@ -267,6 +268,37 @@ TEST(Study, SameSeedTwoGammasPourTheSameLoosePackingBitForBitSlow) {
     EXPECT_EQ(a.position[i], b.position[i]) << i;
     EXPECT_EQ(a.orientation[i].coeffs(), b.orientation[i].coeffs()) << i;
   }
+}
+
+TEST(Study, MembersTableShowsAMemberRunningWhileItRuns) {
+  ordered_json s = tinyStudy();
+  s["vary"] = {{"vibration.gamma", {2}}};
+  s["seeds"] = {1};
+  const StudyParse study = parseStudy(s);
+  ASSERT_TRUE(study.ok());
+  const fs::path out = fs::temp_directory_path() / ("cubepack-study-running-" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  StudyRunOptions options;
+  options.out = out;
+  options.parallel = 1;
+  std::string status_in_table;
+  bool stop = false;
+  options.on_member = [&](const MemberRow& row) {
+    if (row.status != MemberStatus::Running) return;
+    const auto lines = cli_support::lines(cli_support::readText(out / "members.csv"));
+    ASSERT_GE(lines.size(), 2u);
+    const auto header = cli_support::fields(lines[0]);
+    const auto values = cli_support::fields(lines[1]);
+    const auto column = std::find(header.begin(), header.end(), "status") - header.begin();
+    ASSERT_LT(column, static_cast<long>(values.size()));
+    status_in_table = values[column];
+    stop = true;  // nothing more to see: the member checkpoints and the study returns
+  };
+  options.stop_requested = [&] { return stop; };
+  const StudyRunOutcome outcome = runStudy(study, options);
+  EXPECT_FALSE(outcome.finished);
+  EXPECT_EQ(status_in_table, "running");
+  fs::remove_all(out);
 }
 
 TEST(Study, ExampleStudiesReadAndExpand) {

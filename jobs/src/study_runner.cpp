@@ -234,6 +234,7 @@ StudyRunOutcome runStudy(const StudyParse& study, const StudyRunOptions& options
         continue;
       }
       task->row.status = MemberStatus::Running;
+      saveTables();  // members.csv shows the member running, not queued, while it runs
       report(task);
       const JobConfig& job = jobs[task->member->index];
       lock.unlock();
