@@ -6,7 +6,7 @@
 // turn. No two threads ever add into the same body, so the result does not depend on the thread count.
 #include <algorithm>
 
-#include "contact_lanes.hpp"
+#include "contact_kinematics_lanes.hpp"
 #include "simulation_state.hpp"
 
 namespace cubepack {
@@ -35,70 +35,141 @@ struct ContactSink {
   }
 };
 
-// Touching contacts waiting for their law, in groups of four (contact_lanes.hpp): their kinematics, and what
-// the scatter needs besides the law's result. Filled lane by lane and evaluated when full, so that the lanes'
-// stores are long done when the law loads them as vectors.
+// Touching contacts waiting for their kinematics and law, in groups of four lanes: what the scalar loop found
+// of each (its indices, and a pair's separation or a wall contact's normal and overlap), each field in an
+// array of its own, so that a group's four load as one vector. Evaluated when full: the kinematics of a group
+// from gathers of the bodies' vectors (contact_kinematics_lanes.hpp), the law (contact_lanes.hpp), then each
+// contact's output and history and its terms added into its bodies' sums, in the order of the contacts.
 struct LaneBatch {
   static constexpr int kGroups = 8, kSize = 4 * kGroups;
-  ContactLanes k[kGroups];
   int count = 0;
-  long index[kSize];   ///< pair or wall contact
-  int body_i[kSize], body_j[kSize];
-  Vec3 arm_i[kSize], arm_j[kSize];
-  double overlap[kSize];
+  alignas(32) long index[kSize];  ///< pair or wall contact
+  alignas(32) int sphere[kSize];  ///< sphere i
+  alignas(32) int other[kSize];   ///< sphere j, or the wall
+  alignas(32) int body_i[kSize], body_j[kSize];
+  alignas(32) double geometry[4][kSize];  ///< a pair's d and |d|^2; a wall contact's normal and overlap
+  alignas(32) double radius_i[kSize], radius_j[kSize];
+  Lane4 largest = {0, 0, 0, 0};  ///< largest overlap of the pairs evaluated, lane by lane
   ContactSink sink;
 
-  ContactLanes& lanes(int slot) { return k[slot >> 2]; }
+  // The last group's unused slots as copies of its first, so that they gather valid data and compute
+  // something finite; their results are not written.
+  int pad() {
+    const int groups = (count + 3) / 4, from = 4 * (groups - 1);
+    for (int s = count; s < 4 * groups; ++s) {
+      index[s] = index[from];
+      sphere[s] = sphere[from];
+      other[s] = other[from];
+      body_i[s] = body_i[from];
+      body_j[s] = body_j[from];
+      for (double* field : geometry) field[s] = field[from];
+      radius_i[s] = radius_i[from];
+      radius_j[s] = radius_j[from];
+    }
+    return groups;
+  }
 
-  // Evaluate the law on the waiting contacts and write each one's output and history. Never inlined: the one
-  // compiled copy serves every call, so the compiler's choice of fused multiply-adds is the same for every
-  // contact, whether its batch is flushed full or at the end of a thread's share.
-  __attribute__((noinline)) void flush(const PairParameters& law, double dt, std::vector<ContactOutput>& out,
-                                       std::vector<Vec3>& history, bool two_bodies) {
+  // Sphere-sphere contacts. Never inlined, like flushWalls: the one compiled copy serves every call.
+  __attribute__((noinline)) void flushPairs(const PairParameters& law, double dt, const Bodies& bodies,
+                                            const Spheres& spheres, PairContacts& pairs, const double* damping) {
     if (count == 0) return;
-    const int groups = (count + 3) / 4;
-    if (count % 4) k[groups - 1].pad(count % 4);
-    // One loop for each kind of sink: with the test inside it, the compiler merged the two ways of adding into
-    // one slower for both.
-    if (sink.shares)
-      evaluateAndAdd<true>(groups, law, dt, out, history, two_bodies);
-    else
-      evaluateAndAdd<false>(groups, law, dt, out, history, two_bodies);
+    const int groups = pad();
+    for (int g = 0; g < groups; ++g) {
+      const int s = 4 * g;
+      // As the scalar kinematics: d / |d|, the overlap, the contact point, the arms from the bodies' centres
+      // (across a periodic boundary sphere j's image sits at pos[i] + d), v_j + w_j x arm_j - v_i - w_i x arm_i.
+      const Vec3Lanes d{load4(geometry[0] + s), load4(geometry[1] + s), load4(geometry[2] + s)};
+      const Lane4 dist = sqrt4(load4(geometry[3] + s));
+      const Lane4 ri = load4(radius_i + s), rj = load4(radius_j + s);
+      const Vec3Lanes normal = d / dist;
+      const Lane4 overlap = ri + rj - dist;
+      const Vec3Lanes pos_i = gather(spheres.pos.data(), sphere + s), pos_j = gather(spheres.pos.data(), other + s);
+      const Vec3Lanes point = pos_i + (ri - 0.5 * overlap) * normal;
+      const Vec3Lanes arm_i = point - gather(bodies.x.data(), body_i + s);
+      const Vec3Lanes arm_j = (pos_j - gather(bodies.x.data(), body_j + s)) + (point - pos_i - d);
+      const Vec3Lanes v_i = gather(bodies.v.data(), body_i + s), v_j = gather(bodies.v.data(), body_j + s);
+      const Vec3Lanes w_i = gather(bodies.w.data(), body_i + s), w_j = gather(bodies.w.data(), body_j + s);
+      const Vec3Lanes v = v_j + cross(w_j, arm_j) - v_i - cross(w_i, arm_i), w = w_i - w_j;
+      const Vec3Lanes t = gather(pairs.history.data(), index + s);
+      ContactLanes k{normal.x, normal.y, normal.z, overlap, ri * rj / (ri + rj),
+                     1.0 / (gather(bodies.inv_mass.data(), body_i + s) + gather(bodies.inv_mass.data(), body_j + s)),
+                     v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
+                     damping ? gather(damping, index + s) : Lane4{1, 1, 1, 1}};
+      largest = select4(overlap, largest, largest < overlap);
+      // One loop for each kind of sink: with the test inside it, the compiler merged the two ways of adding
+      // into one slower for both.
+      if (sink.shares)
+        evaluateAndAdd<true, true>(s, k, arm_i, arm_j, law, dt, pairs.out, pairs.history);
+      else
+        evaluateAndAdd<true, false>(s, k, arm_i, arm_j, law, dt, pairs.out, pairs.history);
+    }
     count = 0;
   }
 
-  template <bool kSeveralThreads>
-  [[gnu::always_inline]] void evaluateAndAdd(int groups, const PairParameters& law, double dt,
-                                             std::vector<ContactOutput>& out, std::vector<Vec3>& history,
-                                             bool two_bodies) {
+  // Sphere-wall contacts: body i is the sphere's, the wall moves at its own velocity and has no body.
+  __attribute__((noinline)) void flushWalls(const PairParameters& law, double dt, const Bodies& bodies,
+                                            const Spheres& spheres, WallContacts& contacts, const Walls& walls,
+                                            const double* damping) {
+    if (count == 0) return;
+    const int groups = pad();
     for (int g = 0; g < groups; ++g) {
-      ContactLanesOut f;
-      evaluateContactLanes(k[g], law, dt, f);
-      for (int l = 0; l < 4 && 4 * g + l < count; ++l) {
-        const int slot = 4 * g + l;
-        const Vec3 force(f.fx[l], f.fy[l], f.fz[l]), rolling(f.mx[l], f.my[l], f.mz[l]);
-        ContactOutput& o = out[index[slot]];
-        o.force_i = force;
-        o.overlap = overlap[slot];
-        history[index[slot]] = Vec3(k[g].tx[l], k[g].ty[l], k[g].tz[l]);
-        const Vec3 torque_i = arm_i[slot].cross(force) + rolling;
-        const Vec3 torque_j = two_bodies ? Vec3(-arm_j[slot].cross(force) - rolling) : Vec3::Zero();
-        if constexpr (!kSeveralThreads) {
-          sink.force[body_i[slot]] += force;
-          sink.torque[body_i[slot]] += torque_i;
-          if (two_bodies) {
-            sink.force[body_j[slot]] -= force;
-            sink.torque[body_j[slot]] += torque_j;
-          }
-        } else {
-          // Adding -force is subtracting force, bit for bit: the sums are those of one thread.
-          sink.add(body_i[slot], force, torque_i);
-          if (two_bodies) sink.add(body_j[slot], -force, torque_j);
+      const int s = 4 * g;
+      const Vec3Lanes normal{load4(geometry[0] + s), load4(geometry[1] + s), load4(geometry[2] + s)};
+      const Lane4 overlap = load4(geometry[3] + s), r = load4(radius_i + s);
+      const Vec3Lanes point = gather(spheres.pos.data(), sphere + s) + (r - 0.5 * overlap) * normal;
+      const Vec3Lanes arm = point - gather(bodies.x.data(), body_i + s);
+      const Vec3Lanes w = gather(bodies.w.data(), body_i + s);
+      const Vec3Lanes v = gather(walls.velocity.data(), other + s) - gather(bodies.v.data(), body_i + s) - cross(w, arm);
+      const Vec3Lanes t = gather(contacts.history.data(), index + s);
+      ContactLanes k{normal.x, normal.y, normal.z, overlap, r, 1.0 / gather(bodies.inv_mass.data(), body_i + s),
+                     v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
+                     damping ? gather(damping, index + s) : Lane4{1, 1, 1, 1}};
+      if (sink.shares)
+        evaluateAndAdd<false, true>(s, k, arm, arm, law, dt, contacts.out, contacts.history);
+      else
+        evaluateAndAdd<false, false>(s, k, arm, arm, law, dt, contacts.out, contacts.history);
+    }
+    count = 0;
+  }
+
+  // The law on the group of slots s..s+3, then each of its contacts' output, history and terms in turn.
+  template <bool kTwoBodies, bool kSeveralThreads>
+  [[gnu::always_inline]] void evaluateAndAdd(int s, ContactLanes& k, const Vec3Lanes& arm_i, const Vec3Lanes& arm_j,
+                                             const PairParameters& law, double dt, std::vector<ContactOutput>& out,
+                                             std::vector<Vec3>& history) {
+    ContactLanesOut f;
+    evaluateContactLanes(k, law, dt, f);
+    const Vec3Lanes force{f.fx, f.fy, f.fz}, rolling{f.mx, f.my, f.mz};
+    Lane4 output[4];  // each contact's ContactOutput: force_i, overlap
+    transpose(f.fx, f.fy, f.fz, k.overlap, output);
+    const Vec3Rows forces = rows(force), histories = rows({k.tx, k.ty, k.tz});
+    const Vec3Rows torques_i = rows(cross(arm_i, force) + rolling);
+    const Vec3Rows torques_j = kTwoBodies ? rows(-cross(arm_j, force) - rolling) : Vec3Rows{};
+    const int lanes = std::min(4, count - s);
+    for (int l = 0; l < 4; ++l) {
+      if (l == lanes) break;
+      const long c = index[s + l];
+      const int bi = body_i[s + l], bj = body_j[s + l];
+      store4(out[c].force_i.data(), output[l]);
+      storeTo(history[c], histories.xy[l], histories.z[l]);
+      if constexpr (!kSeveralThreads) {
+        addTo(sink.force[bi], forces.xy[l], forces.z[l]);
+        addTo(sink.torque[bi], torques_i.xy[l], torques_i.z[l]);
+        if constexpr (kTwoBodies) {
+          subtractFrom(sink.force[bj], forces.xy[l], forces.z[l]);
+          addTo(sink.torque[bj], torques_j.xy[l], torques_j.z[l]);
         }
+      } else {
+        const Vec3 force_l(f.fx[l], f.fy[l], f.fz[l]);
+        // Adding -force is subtracting force, bit for bit: the sums are those of one thread.
+        sink.add(bi, force_l, Vec3(torques_i.xy[l][0], torques_i.xy[l][1], torques_i.z[l]));
+        if constexpr (kTwoBodies) sink.add(bj, -force_l, Vec3(torques_j.xy[l][0], torques_j.xy[l][1], torques_j.z[l]));
       }
     }
   }
 };
+
+static_assert(sizeof(ContactOutput) == 4 * sizeof(double), "a contact's output is stored as one row of four");
 
 // The pairs of [begin, end) that need the contact law or just separated: those whose spheres may overlap
 // (the test of sphereSphereForces with a relative margin of 1e-12, so it never drops a pair that test keeps)
@@ -135,6 +206,7 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
   batch.sink = sink;
   const bool one_radius = spheres.min_radius == spheres.max_radius;  // mono-sized element spheres
   const double r = spheres.min_radius;
+  const double* damping = m.particle_pair.damping_per_pair ? pairs.damping.data() : nullptr;
   constexpr long kChunk = 512;
   long selected[kChunk];
   for (long chunk = begin; chunk < end; chunk += kChunk) {
@@ -160,29 +232,23 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
         continue;
       }
       pairs.touching[p] = 1;
-      const auto [bi, bj] = pairs.bodies[p];
-      const double dist = std::sqrt(dist2);
-      const Vec3 normal = d / dist;
-      const double overlap = ri + rj - dist;
-      const Vec3 point = spheres.pos[i] + (ri - 0.5 * overlap) * normal;
-      // Across a periodic boundary sphere j's image sits at pos[i] + d: its arm is taken from there.
       const int l = batch.count++;
-      const Vec3 arm_i = point - bodies.x[bi], arm_j = (spheres.pos[j] - bodies.x[bj]) + (point - spheres.pos[i] - d);
-      batch.lanes(l).set(l & 3, normal, overlap, ri * rj / (ri + rj), 1.0 / (bodies.inv_mass[bi] + bodies.inv_mass[bj]),
-                  bodies.v[bj] + bodies.w[bj].cross(arm_j) - bodies.v[bi] - bodies.w[bi].cross(arm_i),
-                  bodies.w[bi] - bodies.w[bj], pairs.history[p],
-                  m.particle_pair.damping_per_pair ? pairs.damping[p] : 1.0);
       batch.index[l] = p;
-      batch.body_i[l] = bi;
-      batch.body_j[l] = bj;
-      batch.arm_i[l] = arm_i;
-      batch.arm_j[l] = arm_j;
-      batch.overlap[l] = overlap;
-      if (batch.count == LaneBatch::kSize) batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
-      largest = std::max(largest, overlap);
+      batch.sphere[l] = i;
+      batch.other[l] = j;
+      batch.body_i[l] = pairs.bodies[p][0];
+      batch.body_j[l] = pairs.bodies[p][1];
+      batch.geometry[0][l] = d.x();
+      batch.geometry[1][l] = d.y();
+      batch.geometry[2][l] = d.z();
+      batch.geometry[3][l] = dist2;
+      batch.radius_i[l] = ri;
+      batch.radius_j[l] = rj;
+      if (batch.count == LaneBatch::kSize) batch.flushPairs(m.particle_pair, dt, bodies, spheres, pairs, damping);
     }
   }
-  batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
+  batch.flushPairs(m.particle_pair, dt, bodies, spheres, pairs, damping);
+  for (int l = 0; l < 4; ++l) largest = std::max(largest, batch.largest[l]);
 }
 
 void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
@@ -191,6 +257,7 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
   LaneBatch batch;
   batch.sink = sink;
   const bool one_radius = spheres.min_radius == spheres.max_radius;  // as in sphereSphereForces
+  const double* damping = m.wall_pair.damping_per_pair ? contacts.damping.data() : nullptr;
   for (long c = begin; c < end; ++c) {
     const int i = contacts.sphere[c], wall = contacts.wall[c];
     const double r = one_radius ? spheres.min_radius : spheres.radius[i];
@@ -204,21 +271,22 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
       continue;
     }
     contacts.touching[c] = 1;
-    const int b = contacts.body[c];
-    const Vec3 point = spheres.pos[i] + (r - 0.5 * overlap) * normal;
-    const Vec3 arm = point - bodies.x[b];
     const int l = batch.count++;
-    batch.lanes(l).set(l & 3, normal, overlap, r, 1.0 / bodies.inv_mass[b], walls.velocity[wall] - bodies.v[b] - bodies.w[b].cross(arm),
-                bodies.w[b], contacts.history[c], m.wall_pair.damping_per_pair ? contacts.damping[c] : 1.0);
     batch.index[l] = c;
-    batch.body_i[l] = b;
+    batch.sphere[l] = i;
+    batch.other[l] = wall;
+    batch.body_i[l] = contacts.body[c];
     batch.body_j[l] = -1;  // no second body
-    batch.arm_i[l] = arm;
-    batch.overlap[l] = overlap;
-    if (batch.count == LaneBatch::kSize) batch.flush(m.wall_pair, dt, contacts.out, contacts.history, false);
+    batch.geometry[0][l] = normal.x();
+    batch.geometry[1][l] = normal.y();
+    batch.geometry[2][l] = normal.z();
+    batch.geometry[3][l] = overlap;
+    batch.radius_i[l] = r;
+    batch.radius_j[l] = 0;
+    if (batch.count == LaneBatch::kSize) batch.flushWalls(m.wall_pair, dt, bodies, spheres, contacts, walls, damping);
     largest = std::max(largest, overlap);
   }
-  batch.flush(m.wall_pair, dt, contacts.out, contacts.history, false);
+  batch.flushWalls(m.wall_pair, dt, bodies, spheres, contacts, walls, damping);
 }
 
 // Member u's mixed bodies: their sums from the shares every member listed for u, pairs before walls and members
