@@ -5,6 +5,7 @@
 // body, and after a barrier each thread sums its own bodies from the lists meant for it, the threads' lists in
 // turn. No two threads ever add into the same body, so the result does not depend on the thread count.
 #include <algorithm>
+#include <cmath>
 
 #include "contact_kinematics_lanes.hpp"
 #include "simulation_state.hpp"
@@ -35,106 +36,35 @@ struct ContactSink {
   }
 };
 
-// Touching contacts waiting for their kinematics and law, in groups of four lanes: what the scalar loop found
-// of each (its indices, and a pair's separation or a wall contact's normal and overlap), each field in an
-// array of its own, so that a group's four load as one vector. Evaluated when full: the kinematics of a group
-// from gathers of the bodies' vectors (contact_kinematics_lanes.hpp), the law (contact_lanes.hpp), then each
-// contact's output and history and its terms added into its bodies' sums, in the order of the contacts.
+// Touching contacts waiting for their kinematics and law, in groups of four lanes: their indices, and a pair's
+// separation or a wall contact's normal and overlap, each field in an array of its own, so that a group's
+// four load as one vector. Evaluated when full: the kinematics of a group from gathers of the bodies' vectors
+// (contact_kinematics_lanes.hpp), the law (contact_lanes.hpp), then each contact's output and history and its
+// terms added into its bodies' sums, in the order of the contacts.
+template <int kSize>
 struct LaneBatch {
-  static constexpr int kGroups = 8, kSize = 4 * kGroups;
+  static_assert(kSize % 4 == 0);
+  static constexpr int kCapacity = kSize;
   int count = 0;
-  alignas(32) long index[kSize];  ///< pair or wall contact
-  alignas(32) int sphere[kSize];  ///< sphere i
-  alignas(32) int other[kSize];   ///< sphere j, or the wall
-  alignas(32) int body_i[kSize], body_j[kSize];
+  alignas(32) long index[kSize];          ///< pair or wall contact
   alignas(32) double geometry[4][kSize];  ///< a pair's d and |d|^2; a wall contact's normal and overlap
-  alignas(32) double radius_i[kSize], radius_j[kSize];
-  Lane4 largest = {0, 0, 0, 0};  ///< largest overlap of the pairs evaluated, lane by lane
   ContactSink sink;
 
   // The last group's unused slots as copies of its first, so that they gather valid data and compute
-  // something finite; their results are not written.
+  // something finite; their results are not written. Returns the number of groups.
   int pad() {
     const int groups = (count + 3) / 4, from = 4 * (groups - 1);
     for (int s = count; s < 4 * groups; ++s) {
       index[s] = index[from];
-      sphere[s] = sphere[from];
-      other[s] = other[from];
-      body_i[s] = body_i[from];
-      body_j[s] = body_j[from];
       for (double* field : geometry) field[s] = field[from];
-      radius_i[s] = radius_i[from];
-      radius_j[s] = radius_j[from];
     }
     return groups;
-  }
-
-  // Sphere-sphere contacts. Never inlined, like flushWalls: the one compiled copy serves every call.
-  __attribute__((noinline)) void flushPairs(const PairParameters& law, double dt, const Bodies& bodies,
-                                            const Spheres& spheres, PairContacts& pairs, const double* damping) {
-    if (count == 0) return;
-    const int groups = pad();
-    for (int g = 0; g < groups; ++g) {
-      const int s = 4 * g;
-      // As the scalar kinematics: d / |d|, the overlap, the contact point, the arms from the bodies' centres
-      // (across a periodic boundary sphere j's image sits at pos[i] + d), v_j + w_j x arm_j - v_i - w_i x arm_i.
-      const Vec3Lanes d{load4(geometry[0] + s), load4(geometry[1] + s), load4(geometry[2] + s)};
-      const Lane4 dist = sqrt4(load4(geometry[3] + s));
-      const Lane4 ri = load4(radius_i + s), rj = load4(radius_j + s);
-      const Vec3Lanes normal = d / dist;
-      const Lane4 overlap = ri + rj - dist;
-      const Vec3Lanes pos_i = gather(spheres.pos.data(), sphere + s), pos_j = gather(spheres.pos.data(), other + s);
-      const Vec3Lanes point = pos_i + (ri - 0.5 * overlap) * normal;
-      const Vec3Lanes arm_i = point - gather(bodies.x.data(), body_i + s);
-      const Vec3Lanes arm_j = (pos_j - gather(bodies.x.data(), body_j + s)) + (point - pos_i - d);
-      const Vec3Lanes v_i = gather(bodies.v.data(), body_i + s), v_j = gather(bodies.v.data(), body_j + s);
-      const Vec3Lanes w_i = gather(bodies.w.data(), body_i + s), w_j = gather(bodies.w.data(), body_j + s);
-      const Vec3Lanes v = v_j + cross(w_j, arm_j) - v_i - cross(w_i, arm_i), w = w_i - w_j;
-      const Vec3Lanes t = gather(pairs.history.data(), index + s);
-      ContactLanes k{normal.x, normal.y, normal.z, overlap, ri * rj / (ri + rj),
-                     1.0 / (gather(bodies.inv_mass.data(), body_i + s) + gather(bodies.inv_mass.data(), body_j + s)),
-                     v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
-                     damping ? gather(damping, index + s) : Lane4{1, 1, 1, 1}};
-      largest = select4(overlap, largest, largest < overlap);
-      // One loop for each kind of sink: with the test inside it, the compiler merged the two ways of adding
-      // into one slower for both.
-      if (sink.shares)
-        evaluateAndAdd<true, true>(s, k, arm_i, arm_j, law, dt, pairs.out, pairs.history);
-      else
-        evaluateAndAdd<true, false>(s, k, arm_i, arm_j, law, dt, pairs.out, pairs.history);
-    }
-    count = 0;
-  }
-
-  // Sphere-wall contacts: body i is the sphere's, the wall moves at its own velocity and has no body.
-  __attribute__((noinline)) void flushWalls(const PairParameters& law, double dt, const Bodies& bodies,
-                                            const Spheres& spheres, WallContacts& contacts, const Walls& walls,
-                                            const double* damping) {
-    if (count == 0) return;
-    const int groups = pad();
-    for (int g = 0; g < groups; ++g) {
-      const int s = 4 * g;
-      const Vec3Lanes normal{load4(geometry[0] + s), load4(geometry[1] + s), load4(geometry[2] + s)};
-      const Lane4 overlap = load4(geometry[3] + s), r = load4(radius_i + s);
-      const Vec3Lanes point = gather(spheres.pos.data(), sphere + s) + (r - 0.5 * overlap) * normal;
-      const Vec3Lanes arm = point - gather(bodies.x.data(), body_i + s);
-      const Vec3Lanes w = gather(bodies.w.data(), body_i + s);
-      const Vec3Lanes v = gather(walls.velocity.data(), other + s) - gather(bodies.v.data(), body_i + s) - cross(w, arm);
-      const Vec3Lanes t = gather(contacts.history.data(), index + s);
-      ContactLanes k{normal.x, normal.y, normal.z, overlap, r, 1.0 / gather(bodies.inv_mass.data(), body_i + s),
-                     v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
-                     damping ? gather(damping, index + s) : Lane4{1, 1, 1, 1}};
-      if (sink.shares)
-        evaluateAndAdd<false, true>(s, k, arm, arm, law, dt, contacts.out, contacts.history);
-      else
-        evaluateAndAdd<false, false>(s, k, arm, arm, law, dt, contacts.out, contacts.history);
-    }
-    count = 0;
   }
 
   // The law on the group of slots s..s+3, then each of its contacts' output, history and terms in turn.
   template <bool kTwoBodies, bool kSeveralThreads>
   [[gnu::always_inline]] void evaluateAndAdd(int s, ContactLanes& k, const Vec3Lanes& arm_i, const Vec3Lanes& arm_j,
+                                             const int (&body_i)[4], const int (&body_j)[4],
                                              const PairParameters& law, double dt, std::vector<ContactOutput>& out,
                                              std::vector<Vec3>& history) {
     ContactLanesOut f;
@@ -149,7 +79,7 @@ struct LaneBatch {
     for (int l = 0; l < 4; ++l) {
       if (l == lanes) break;
       const long c = index[s + l];
-      const int bi = body_i[s + l], bj = body_j[s + l];
+      const int bi = body_i[l], bj = body_j[l];
       store4(out[c].force_i.data(), output[l]);
       storeTo(history[c], histories.xy[l], histories.z[l]);
       if constexpr (!kSeveralThreads) {
@@ -169,92 +99,167 @@ struct LaneBatch {
   }
 };
 
+// The touching pairs of one chunk of candidates (touchingPairs). Each one's spheres and bodies are read back
+// from the pair's index: the loop that finds them has no time to spare for them.
+struct PairBatch : LaneBatch<512> {
+  Lane4 largest = {0, 0, 0, 0};  ///< largest overlap of the pairs evaluated, lane by lane
+
+  // Never inlined, like WallBatch::flush: the one compiled copy serves every call.
+  __attribute__((noinline)) void flush(const PairParameters& law, double dt, const Bodies& bodies,
+                                       const Spheres& spheres, PairContacts& pairs, const double* damping,
+                                       bool one_radius) {
+    if (count == 0) return;
+    const int groups = pad();
+    const Lane4 r = Lane4{0, 0, 0, 0} + spheres.min_radius;
+    for (int g = 0; g < groups; ++g) {
+      const int s = 4 * g;
+      const long* c = index + s;
+      const int sphere_i[4] = {pairs.first[c[0]], pairs.first[c[1]], pairs.first[c[2]], pairs.first[c[3]]};
+      const int sphere_j[4] = {pairs.list.partner[c[0]], pairs.list.partner[c[1]], pairs.list.partner[c[2]],
+                               pairs.list.partner[c[3]]};
+      const int body_i[4] = {pairs.bodies[c[0]][0], pairs.bodies[c[1]][0], pairs.bodies[c[2]][0], pairs.bodies[c[3]][0]};
+      const int body_j[4] = {pairs.bodies[c[0]][1], pairs.bodies[c[1]][1], pairs.bodies[c[2]][1], pairs.bodies[c[3]][1]};
+      // As the scalar kinematics: d / |d|, the overlap, the contact point, the arms from the bodies' centres
+      // (across a periodic boundary sphere j's image sits at pos[i] + d), v_j + w_j x arm_j - v_i - w_i x arm_i.
+      const Vec3Lanes d{load4(geometry[0] + s), load4(geometry[1] + s), load4(geometry[2] + s)};
+      const Lane4 dist = sqrt4(load4(geometry[3] + s));
+      const Lane4 ri = one_radius ? r : gather(spheres.radius.data(), sphere_i);
+      const Lane4 rj = one_radius ? r : gather(spheres.radius.data(), sphere_j);
+      const Vec3Lanes normal = d / dist;
+      const Lane4 overlap = ri + rj - dist;
+      const Vec3Lanes pos_i = gather(spheres.pos.data(), sphere_i), pos_j = gather(spheres.pos.data(), sphere_j);
+      const Vec3Lanes point = pos_i + (ri - 0.5 * overlap) * normal;
+      const Vec3Lanes arm_i = point - gather(bodies.x.data(), body_i);
+      const Vec3Lanes arm_j = (pos_j - gather(bodies.x.data(), body_j)) + (point - pos_i - d);
+      const Vec3Lanes v_i = gather(bodies.v.data(), body_i), v_j = gather(bodies.v.data(), body_j);
+      const Vec3Lanes w_i = gather(bodies.w.data(), body_i), w_j = gather(bodies.w.data(), body_j);
+      const Vec3Lanes v = v_j + cross(w_j, arm_j) - v_i - cross(w_i, arm_i), w = w_i - w_j;
+      const Vec3Lanes t = gather(pairs.history.data(), c);
+      ContactLanes k{normal.x, normal.y, normal.z, overlap, ri * rj / (ri + rj),
+                     1.0 / (gather(bodies.inv_mass.data(), body_i) + gather(bodies.inv_mass.data(), body_j)),
+                     v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
+                     damping ? gather(damping, c) : Lane4{1, 1, 1, 1}};
+      largest = select4(overlap, largest, largest < overlap);
+      // One loop for each kind of sink: with the test inside it, the compiler merged the two ways of adding
+      // into one slower for both.
+      if (sink.shares)
+        evaluateAndAdd<true, true>(s, k, arm_i, arm_j, body_i, body_j, law, dt, pairs.out, pairs.history);
+      else
+        evaluateAndAdd<true, false>(s, k, arm_i, arm_j, body_i, body_j, law, dt, pairs.out, pairs.history);
+    }
+    count = 0;
+  }
+};
+
+// Sphere-wall contacts: body i is the sphere's, the wall moves at its own velocity and has no body.
+struct WallBatch : LaneBatch<32> {
+  alignas(32) int sphere[32], wall[32], body[32];
+  alignas(32) double radius[32];
+
+  __attribute__((noinline)) void flush(const PairParameters& law, double dt, const Bodies& bodies,
+                                       const Spheres& spheres, WallContacts& contacts, const Walls& walls,
+                                       const double* damping) {
+    if (count == 0) return;
+    const int groups = pad();
+    for (int s = count; s < 4 * groups; ++s) {
+      const int from = 4 * (groups - 1);
+      sphere[s] = sphere[from];
+      wall[s] = wall[from];
+      body[s] = body[from];
+      radius[s] = radius[from];
+    }
+    for (int g = 0; g < groups; ++g) {
+      const int s = 4 * g;
+      const int b[4] = {body[s], body[s + 1], body[s + 2], body[s + 3]};
+      const Vec3Lanes normal{load4(geometry[0] + s), load4(geometry[1] + s), load4(geometry[2] + s)};
+      const Lane4 overlap = load4(geometry[3] + s), r = load4(radius + s);
+      const Vec3Lanes point = gather(spheres.pos.data(), sphere + s) + (r - 0.5 * overlap) * normal;
+      const Vec3Lanes arm = point - gather(bodies.x.data(), b);
+      const Vec3Lanes w = gather(bodies.w.data(), b);
+      const Vec3Lanes v = gather(walls.velocity.data(), wall + s) - gather(bodies.v.data(), b) - cross(w, arm);
+      const Vec3Lanes t = gather(contacts.history.data(), index + s);
+      ContactLanes k{normal.x, normal.y, normal.z, overlap, r, 1.0 / gather(bodies.inv_mass.data(), b),
+                     v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
+                     damping ? gather(damping, index + s) : Lane4{1, 1, 1, 1}};
+      if (sink.shares)
+        evaluateAndAdd<false, true>(s, k, arm, arm, b, b, law, dt, contacts.out, contacts.history);
+      else
+        evaluateAndAdd<false, false>(s, k, arm, arm, b, b, law, dt, contacts.out, contacts.history);
+    }
+    count = 0;
+  }
+};
+
 static_assert(sizeof(ContactOutput) == 4 * sizeof(double), "a contact's output is stored as one row of four");
 
-// The pairs of [begin, end) that need the contact law or just separated: those whose spheres may overlap
-// (the test of sphereSphereForces with a relative margin of 1e-12, so it never drops a pair that test keeps)
-// and those touching at the last step. Written to `out` in order, without a branch per pair: most candidates
-// are apart, and which ones is no pattern a branch predictor can learn. Returns their number. With
+// The touching pairs of [begin, end), those with |d|^2 < (r_i + r_j)^2, into the batch in order with their
+// separation d and |d|^2; a pair that touched at the last step and is apart now ends its history. Without a
+// branch per pair: most candidates are apart, and which ones is no pattern a branch predictor can learn. With
 // kOneRadius every sphere has radius `one_radius`, and the radii are not read: loads of a partner's data are
 // what the search waits for, in no order the cache can foresee.
 template <bool kPeriodic, bool kOneRadius>
-int pairsToEvaluate(const Periodicity& periodicity, const Spheres& spheres, const PairContacts& pairs, long begin,
-                    long end, double one_radius, long* out) {
+void touchingPairs(const Periodicity& periodicity, const Spheres& spheres, PairContacts& pairs, long begin, long end,
+                   double one_radius, PairBatch& batch) {
   const int* first = pairs.first.data();
   const int* partner = pairs.list.partner.data();
-  const unsigned char* touching = pairs.touching.data();
+  unsigned char* touching = pairs.touching.data();
   const double* radius = spheres.radius.data();
   const Vec3* pos = spheres.pos.data();
-  int n = 0;
+  int n = batch.count;
   for (long p = begin; p < end; ++p) {
     const int i = first[p], j = partner[p];
     Vec3 d = pos[j] - pos[i];
     if constexpr (kPeriodic) d = periodicity.minimumImage(d);
     const double reach = kOneRadius ? one_radius + one_radius : radius[i] + radius[j];
-    const bool near = d.x() * d.x() + d.y() * d.y() + d.z() * d.z() < reach * reach * (1 + 1e-12);
-    out[n] = p;
-    n += near | (touching[p] != 0);
+    const double dist2 = d.x() * d.x() + d.y() * d.y() + d.z() * d.z();
+    const bool was = touching[p] != 0;
+    // A separation that is not a number counts as touching for a pair that touched, as it always has (the
+    // step then stops at its finite check).
+    const bool touches = (dist2 < reach * reach) | (was & std::isnan(dist2));
+    batch.index[n] = p;
+    batch.geometry[0][n] = d.x();
+    batch.geometry[1][n] = d.y();
+    batch.geometry[2][n] = d.z();
+    batch.geometry[3][n] = dist2;
+    if (was & !touches) [[unlikely]]
+      pairs.history[p].setZero();
+    touching[p] = touches;
+    n += touches;
   }
-  return n;
+  batch.count = n;
 }
 
 // Called by every member of the team with its share of the pairs; `largest` is the member's own.
 void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
                         long begin, long end, double& largest, ContactSink sink) {
   const double dt = m.settings.time_step;
-  LaneBatch batch;
+  PairBatch batch;
   batch.sink = sink;
   const bool one_radius = spheres.min_radius == spheres.max_radius;  // mono-sized element spheres
   const double r = spheres.min_radius;
   const double* damping = m.particle_pair.damping_per_pair ? pairs.damping.data() : nullptr;
-  constexpr long kChunk = 512;
-  long selected[kChunk];
-  for (long chunk = begin; chunk < end; chunk += kChunk) {
-    const long chunk_end = std::min(end, chunk + kChunk);
-    const int count =
-        m.periodicity.any()
-            ? (one_radius ? pairsToEvaluate<true, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, selected)
-                          : pairsToEvaluate<true, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, selected))
-            : (one_radius ? pairsToEvaluate<false, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, selected)
-                          : pairsToEvaluate<false, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, selected));
-    for (int s = 0; s < count; ++s) {
-      const long p = selected[s];
-      const int i = pairs.first[p], j = pairs.list.partner[p];
-      const double ri = one_radius ? r : spheres.radius[i], rj = one_radius ? r : spheres.radius[j];
-      const Vec3 d = m.periodicity.minimumImage(spheres.pos[j] - spheres.pos[i]);
-      const double dist2 = d.squaredNorm();
-      if (dist2 >= (ri + rj) * (ri + rj)) {
-        // Apart: nothing is written, unless the pair just separated, whose history ends.
-        if (pairs.touching[p]) {
-          pairs.history[p].setZero();
-          pairs.touching[p] = 0;
-        }
-        continue;
-      }
-      pairs.touching[p] = 1;
-      const int l = batch.count++;
-      batch.index[l] = p;
-      batch.sphere[l] = i;
-      batch.other[l] = j;
-      batch.body_i[l] = pairs.bodies[p][0];
-      batch.body_j[l] = pairs.bodies[p][1];
-      batch.geometry[0][l] = d.x();
-      batch.geometry[1][l] = d.y();
-      batch.geometry[2][l] = d.z();
-      batch.geometry[3][l] = dist2;
-      batch.radius_i[l] = ri;
-      batch.radius_j[l] = rj;
-      if (batch.count == LaneBatch::kSize) batch.flushPairs(m.particle_pair, dt, bodies, spheres, pairs, damping);
+  for (long chunk = begin; chunk < end; chunk += PairBatch::kCapacity) {
+    const long chunk_end = std::min<long>(end, chunk + PairBatch::kCapacity);
+    if (m.periodicity.any()) {
+      if (one_radius)
+        touchingPairs<true, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
+      else
+        touchingPairs<true, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
+    } else {
+      if (one_radius)
+        touchingPairs<false, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
+      else
+        touchingPairs<false, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
     }
+    batch.flush(m.particle_pair, dt, bodies, spheres, pairs, damping, one_radius);
   }
-  batch.flushPairs(m.particle_pair, dt, bodies, spheres, pairs, damping);
   for (int l = 0; l < 4; ++l) largest = std::max(largest, batch.largest[l]);
 }
 
 void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
                       const Walls& walls, long begin, long end, double& largest, ContactSink sink) {
   const double dt = m.settings.time_step;
-  LaneBatch batch;
+  WallBatch batch;
   batch.sink = sink;
   const bool one_radius = spheres.min_radius == spheres.max_radius;  // as in sphereSphereForces
   const double* damping = m.wall_pair.damping_per_pair ? contacts.damping.data() : nullptr;
@@ -274,19 +279,17 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
     const int l = batch.count++;
     batch.index[l] = c;
     batch.sphere[l] = i;
-    batch.other[l] = wall;
-    batch.body_i[l] = contacts.body[c];
-    batch.body_j[l] = -1;  // no second body
+    batch.wall[l] = wall;
+    batch.body[l] = contacts.body[c];
     batch.geometry[0][l] = normal.x();
     batch.geometry[1][l] = normal.y();
     batch.geometry[2][l] = normal.z();
     batch.geometry[3][l] = overlap;
-    batch.radius_i[l] = r;
-    batch.radius_j[l] = 0;
-    if (batch.count == LaneBatch::kSize) batch.flushWalls(m.wall_pair, dt, bodies, spheres, contacts, walls, damping);
+    batch.radius[l] = r;
+    if (batch.count == WallBatch::kCapacity) batch.flush(m.wall_pair, dt, bodies, spheres, contacts, walls, damping);
     largest = std::max(largest, overlap);
   }
-  batch.flushWalls(m.wall_pair, dt, bodies, spheres, contacts, walls, damping);
+  batch.flush(m.wall_pair, dt, bodies, spheres, contacts, walls, damping);
 }
 
 // Member u's mixed bodies: their sums from the shares every member listed for u, pairs before walls and members
