@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "contact_kinematics_lanes.hpp"
+#include "vec3_lanes.hpp"
 #include "simulation_state.hpp"
 
 namespace cubepack {
@@ -39,7 +39,7 @@ struct ContactSink {
 // Touching contacts waiting for their kinematics and law, in groups of four lanes: their indices, and a pair's
 // separation or a wall contact's normal and overlap, each field in an array of its own, so that a group's
 // four load as one vector. Evaluated when full: the kinematics of a group from gathers of the bodies' vectors
-// (contact_kinematics_lanes.hpp), the law (contact_lanes.hpp), then each contact's output and history and its
+// (vec3_lanes.hpp), the law (contact_lanes.hpp), then each contact's output and history and its
 // terms added into its bodies' sums, in the order of the contacts.
 template <int kSize>
 struct LaneBatch {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "simulation_state.hpp"
+#include "vec3_lanes.hpp"
 
 namespace cubepack {
 
@@ -18,12 +19,40 @@ void placeSpheres(Bodies& bodies, Spheres& spheres, int b, SphereMotion& moved) 
   }
 }
 
+namespace {
+
+#if defined(__AVX__) && defined(EIGEN_VECTORIZE_FMA)
+// x + R l for the active spheres a, a + 1, ... of a body four at a time, as Eigen computes it for one sphere
+// with fused multiply-adds (EIGEN_VECTORIZE_FMA): the x and y rows R_i0 l_0, then fma(R_i1, l_1, .), then
+// fma(R_i2, l_2, .), plus x_i; the z row x_2 + (R_20 l_0 + (R_21 l_1 + R_22 l_2)) without fusing. Returns the
+// first sphere not placed (fewer than four left).
+int placeFourAtATime(const Mat3& R, const Vec3& x, Spheres& spheres, int a, int end) {
+  const auto lanes = [](double v) { return Lane4{0, 0, 0, 0} + v; };
+  const Lane4 R00 = lanes(R(0, 0)), R01 = lanes(R(0, 1)), R02 = lanes(R(0, 2));
+  const Lane4 R10 = lanes(R(1, 0)), R11 = lanes(R(1, 1)), R12 = lanes(R(1, 2));
+  const Lane4 R20 = lanes(R(2, 0)), R21 = lanes(R(2, 1)), R22 = lanes(R(2, 2));
+  for (; a + 4 <= end; a += 4) {
+    const Vec3Lanes l = gather(spheres.shape_local.data(), spheres.active_local.data() + a);
+    const Vec3Rows pos = rows({_mm256_fmadd_pd(R02, l.z, _mm256_fmadd_pd(R01, l.y, R00 * l.x)) + x.x(),
+                               _mm256_fmadd_pd(R12, l.z, _mm256_fmadd_pd(R11, l.y, R10 * l.x)) + x.y(),
+                               x.z() + (R20 * l.x + (R21 * l.y + R22 * l.z))});
+    for (int k = 0; k < 4; ++k) storeTo(spheres.pos[spheres.active[a + k]], pos.xy[k], pos.z[k]);
+  }
+  return a;
+}
+#endif
+
+}  // namespace
+
 void placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b, SphereMotion& moved) {
   const Mat3 R = bodies.q[b].toRotationMatrix();
   bodies.w[b] = R * bodies.L_body[b].cwiseProduct(bodies.inv_inertia[b]);
-  for (int a = spheres.active_begin[b]; a < spheres.active_begin[b + 1]; ++a) {
-    spheres.pos[spheres.active[a]] = bodies.x[b] + R * spheres.shape_local[spheres.active_local[a]];
-  }
+  int a = spheres.active_begin[b];
+  const int end = spheres.active_begin[b + 1];
+#if defined(__AVX__) && defined(EIGEN_VECTORIZE_FMA)
+  a = placeFourAtATime(R, bodies.x[b], spheres, a, end);
+#endif
+  for (; a < end; ++a) spheres.pos[spheres.active[a]] = bodies.x[b] + R * spheres.shape_local[spheres.active_local[a]];
   // Since the reference: a sphere at distance l from the centre moves by at most |dx| + 2 sin(theta/2) l when
   // the body moves by dx and turns by theta; sin(theta/2) is the length of the vector part of the turn's
   // quaternion. The margin covers rounding.

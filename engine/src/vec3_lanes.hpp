@@ -1,8 +1,8 @@
 #pragma once
-// Three-vectors of four contacts in lanes (one Lane4 per component), with the gathers of the bodies' and
-// spheres' vectors into lanes and the transposes back. The arithmetic is componentwise, one IEEE operation per
-// lane as Eigen's Vec3 does it per component, so a contact's kinematics written with these take the same
-// operations in the same order as its scalar form and give the same bits.
+// Three-vectors of four contacts or spheres in lanes (one Lane4 per component), with the gathers of the
+// bodies' and spheres' vectors into lanes and the transposes back. The arithmetic is componentwise, one IEEE
+// operation per lane as Eigen's Vec3 does it per component, so kinematics written with these take the same
+// operations in the same order as their scalar form and give the same bits.
 #include <cstring>
 
 #include "contact_lanes.hpp"
