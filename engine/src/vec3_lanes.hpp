@@ -3,8 +3,6 @@
 // bodies' and spheres' vectors into lanes and the transposes back. The arithmetic is componentwise, one IEEE
 // operation per lane as Eigen's Vec3 does it per component, so kinematics written with these take the same
 // operations in the same order as their scalar form and give the same bits.
-#include <cstring>
-
 #include "contact_lanes.hpp"
 
 #pragma GCC diagnostic push
@@ -13,19 +11,15 @@
 namespace cubepack {
 
 using Pair2 = double __attribute__((vector_size(16)));
+// The same vectors at any double's address: loads and stores of doubles to the compiler's alias analysis (a
+// copy through memcpy would be one of bytes, that might change any pointer held in memory).
+using Pair2Unaligned = double __attribute__((vector_size(16), aligned(8)));
+using Lane4Unaligned = double __attribute__((vector_size(32), aligned(8)));
 
-inline Pair2 load2(const double* p) {
-  Pair2 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void store2(double* p, Pair2 v) { std::memcpy(p, &v, sizeof v); }
-inline Lane4 load4(const double* p) {
-  Lane4 v;
-  std::memcpy(&v, p, sizeof v);
-  return v;
-}
-inline void store4(double* p, Lane4 v) { std::memcpy(p, &v, sizeof v); }
+inline Pair2 load2(const double* p) { return *reinterpret_cast<const Pair2Unaligned*>(p); }
+inline void store2(double* p, Pair2 v) { *reinterpret_cast<Pair2Unaligned*>(p) = v; }
+inline Lane4 load4(const double* p) { return *reinterpret_cast<const Lane4Unaligned*>(p); }
+inline void store4(double* p, Lane4 v) { *reinterpret_cast<Lane4Unaligned*>(p) = v; }
 
 struct Vec3Lanes {
   Lane4 x, y, z;
