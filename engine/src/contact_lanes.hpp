@@ -70,8 +70,9 @@ struct ContactLanesOut {
 
 inline Lane4 select4(Lane4 a, Lane4 b, decltype(Lane4{} < Lane4{}) mask) { return mask ? a : b; }
 
-/// The law of evaluateContact on four contacts; the histories in `k` are advanced in place.
-inline void evaluateContactLanes(ContactLanes& k, const PairParameters& p, double dt, ContactLanesOut& out) {
+/// The law of evaluateContact on four contacts; the histories in `k` are advanced in place. Always inlined: as
+/// a call it kept the four contacts' kinematics in memory and made the caller reload every pointer after it.
+[[gnu::always_inline]] inline void evaluateContactLanes(ContactLanes& k, const PairParameters& p, double dt, ContactLanesOut& out) {
   const Lane4 zero = {0, 0, 0, 0};
   const Lane4 one = {1, 1, 1, 1};
   const Lane4 a = sqrt4(k.R_bar * k.overlap);  // contact radius (m)
