@@ -47,7 +47,7 @@ struct LaneBatch {
   static constexpr int kCapacity = kSize;
   int count = 0;
   alignas(32) long index[kSize];          ///< pair or wall contact
-  alignas(32) double geometry[4][kSize];  ///< a pair's d and |d|^2; a wall contact's normal and overlap
+  alignas(32) double geometry[4][kSize];  ///< a periodic pair's d and |d|^2; a wall contact's normal and overlap
   ContactSink sink;
 
   // The last group's unused slots as copies of its first, so that they gather valid data and compute
@@ -104,7 +104,10 @@ struct LaneBatch {
 struct PairBatch : LaneBatch<512> {
   Lane4 largest = {0, 0, 0, 0};  ///< largest overlap of the pairs evaluated, lane by lane
 
-  // Never inlined, like WallBatch::flush: the one compiled copy serves every call.
+  // Never inlined, like WallBatch::flush: the one compiled copy serves every call. With kPeriodic the pairs'
+  // separations (minimum images) were stored by touchingPairs; without, d = pos_j - pos_i is taken again here
+  // from the centres the kinematics gather anyway.
+  template <bool kPeriodic>
   __attribute__((noinline)) void flush(const PairParameters& law, double dt, const Bodies& bodies,
                                        const Spheres& spheres, PairContacts& pairs, const double* damping,
                                        bool one_radius) {
@@ -121,13 +124,21 @@ struct PairBatch : LaneBatch<512> {
       const int body_j[4] = {pairs.bodies[c[0]][1], pairs.bodies[c[1]][1], pairs.bodies[c[2]][1], pairs.bodies[c[3]][1]};
       // As the scalar kinematics: d / |d|, the overlap, the contact point, the arms from the bodies' centres
       // (across a periodic boundary sphere j's image sits at pos[i] + d), v_j + w_j x arm_j - v_i - w_i x arm_i.
-      const Vec3Lanes d{load4(geometry[0] + s), load4(geometry[1] + s), load4(geometry[2] + s)};
-      const Lane4 dist = sqrt4(load4(geometry[3] + s));
+      const Vec3Lanes pos_i = gather(spheres.pos.data(), sphere_i), pos_j = gather(spheres.pos.data(), sphere_j);
+      Vec3Lanes d;
+      Lane4 dist2;
+      if constexpr (kPeriodic) {
+        d = {load4(geometry[0] + s), load4(geometry[1] + s), load4(geometry[2] + s)};
+        dist2 = load4(geometry[3] + s);
+      } else {
+        d = pos_j - pos_i;
+        dist2 = d.x * d.x + d.y * d.y + d.z * d.z;
+      }
+      const Lane4 dist = sqrt4(dist2);
       const Lane4 ri = one_radius ? r : gather(spheres.radius.data(), sphere_i);
       const Lane4 rj = one_radius ? r : gather(spheres.radius.data(), sphere_j);
       const Vec3Lanes normal = d / dist;
       const Lane4 overlap = ri + rj - dist;
-      const Vec3Lanes pos_i = gather(spheres.pos.data(), sphere_i), pos_j = gather(spheres.pos.data(), sphere_j);
       const Vec3Lanes point = pos_i + (ri - 0.5 * overlap) * normal;
       const Vec3Lanes arm_i = point - gather(bodies.x.data(), body_i);
       const Vec3Lanes arm_j = (pos_j - gather(bodies.x.data(), body_j)) + (point - pos_i - d);
@@ -192,11 +203,11 @@ struct WallBatch : LaneBatch<32> {
 
 static_assert(sizeof(ContactOutput) == 4 * sizeof(double), "a contact's output is stored as one row of four");
 
-// The touching pairs of [begin, end), those with |d|^2 < (r_i + r_j)^2, into the batch in order with their
-// separation d and |d|^2; a pair that touched at the last step and is apart now ends its history. Without a
-// branch per pair: most candidates are apart, and which ones is no pattern a branch predictor can learn. With
-// kOneRadius every sphere has radius `one_radius`, and the radii are not read: loads of a partner's data are
-// what the search waits for, in no order the cache can foresee.
+// The touching pairs of [begin, end), those with |d|^2 < (r_i + r_j)^2, into the batch in order (with
+// kPeriodic their separations d, the minimum images, and |d|^2 too); a pair that touched at the last step and
+// is apart now ends its history. Without a branch per pair: most candidates are apart, and which ones is no
+// pattern a branch predictor can learn. With kOneRadius every sphere has radius `one_radius`, and the radii
+// are not read: loads of a partner's data are what the search waits for, in no order the cache can foresee.
 template <bool kPeriodic, bool kOneRadius>
 void touchingPairs(const Periodicity& periodicity, const Spheres& spheres, PairContacts& pairs, long begin, long end,
                    double one_radius, PairBatch& batch) {
@@ -206,25 +217,45 @@ void touchingPairs(const Periodicity& periodicity, const Spheres& spheres, PairC
   const double* radius = spheres.radius.data();
   const Vec3* pos = spheres.pos.data();
   int n = batch.count;
-  for (long p = begin; p < end; ++p) {
+  // A separation that is not a number counts as touching for a pair that touched, as it always has (the step
+  // then stops at its finite check).
+  const auto note = [&](long p, bool near, bool not_a_number) {
+    const bool was = touching[p] != 0;
+    const bool touches = near | (was & not_a_number);
+    batch.index[n] = p;
+    if (was & !touches) [[unlikely]]
+      pairs.history[p].setZero();
+    touching[p] = touches;
+    n += touches;
+  };
+  long p = begin;
+#ifdef __AVX__
+  // Four candidates at a time: the same operations per pair in lanes, then each noted in turn.
+  if constexpr (!kPeriodic) {
+    const Lane4 one_reach = Lane4{0, 0, 0, 0} + (one_radius + one_radius);
+    for (; p + 4 <= end; p += 4) {
+      const Vec3Lanes d = gather(pos, partner + p) - gather(pos, first + p);
+      const Lane4 reach = kOneRadius ? one_reach : gather(radius, first + p) + gather(radius, partner + p);
+      const Lane4 dist2 = d.x * d.x + d.y * d.y + d.z * d.z;
+      const int near = _mm256_movemask_pd(reinterpret_cast<__m256d>(dist2 < reach * reach));
+      const int not_a_number = _mm256_movemask_pd(reinterpret_cast<__m256d>(dist2 != dist2));
+      for (int l = 0; l < 4; ++l) note(p + l, (near >> l) & 1, (not_a_number >> l) & 1);
+    }
+  }
+#endif
+  for (; p < end; ++p) {
     const int i = first[p], j = partner[p];
     Vec3 d = pos[j] - pos[i];
     if constexpr (kPeriodic) d = periodicity.minimumImage(d);
     const double reach = kOneRadius ? one_radius + one_radius : radius[i] + radius[j];
     const double dist2 = d.x() * d.x() + d.y() * d.y() + d.z() * d.z();
-    const bool was = touching[p] != 0;
-    // A separation that is not a number counts as touching for a pair that touched, as it always has (the
-    // step then stops at its finite check).
-    const bool touches = (dist2 < reach * reach) | (was & std::isnan(dist2));
-    batch.index[n] = p;
-    batch.geometry[0][n] = d.x();
-    batch.geometry[1][n] = d.y();
-    batch.geometry[2][n] = d.z();
-    batch.geometry[3][n] = dist2;
-    if (was & !touches) [[unlikely]]
-      pairs.history[p].setZero();
-    touching[p] = touches;
-    n += touches;
+    if constexpr (kPeriodic) {
+      batch.geometry[0][n] = d.x();
+      batch.geometry[1][n] = d.y();
+      batch.geometry[2][n] = d.z();
+      batch.geometry[3][n] = dist2;
+    }
+    note(p, dist2 < reach * reach, std::isnan(dist2));
   }
   batch.count = n;
 }
@@ -245,13 +276,14 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
         touchingPairs<true, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
       else
         touchingPairs<true, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
+      batch.flush<true>(m.particle_pair, dt, bodies, spheres, pairs, damping, one_radius);
     } else {
       if (one_radius)
         touchingPairs<false, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
       else
         touchingPairs<false, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
+      batch.flush<false>(m.particle_pair, dt, bodies, spheres, pairs, damping, one_radius);
     }
-    batch.flush(m.particle_pair, dt, bodies, spheres, pairs, damping, one_radius);
   }
   for (int l = 0; l < 4; ++l) largest = std::max(largest, batch.largest[l]);
 }
