@@ -6,6 +6,8 @@
 // turn. No two threads ever add into the same body, so the result does not depend on the thread count.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "vec3_lanes.hpp"
 #include "simulation_state.hpp"
@@ -203,6 +205,25 @@ struct WallBatch : LaneBatch<32> {
 
 static_assert(sizeof(ContactOutput) == 4 * sizeof(double), "a contact's output is stored as one row of four");
 
+#ifdef __AVX2__
+// For each mask of four lanes: the lanes it holds, in order, and its bits as four bytes of 0 or 1 (as the
+// flags of PairContacts::touching lie in memory, lane 0 first).
+struct LaneMasks {
+  long long lanes[16][4];
+  std::uint32_t bytes[16];
+};
+constexpr LaneMasks kLaneMasks = [] {
+  LaneMasks t{};
+  for (int m = 0; m < 16; ++m)
+    for (int l = 0, k = 0; l < 4; ++l)
+      if ((m >> l) & 1) {
+        t.lanes[m][k++] = l;
+        t.bytes[m] |= std::uint32_t{1} << (8 * l);
+      }
+  return t;
+}();
+#endif
+
 // The touching pairs of [begin, end), those with |d|^2 < (r_i + r_j)^2, into the batch in order (with
 // kPeriodic their separations d, the minimum images, and |d|^2 too); a pair that touched at the last step and
 // is apart now ends its history. Without a branch per pair: most candidates are apart, and which ones is no
@@ -229,8 +250,10 @@ void touchingPairs(const Periodicity& periodicity, const Spheres& spheres, PairC
     n += touches;
   };
   long p = begin;
-#ifdef __AVX__
-  // Four candidates at a time: the same operations per pair in lanes, then each noted in turn.
+#ifdef __AVX2__
+  // Four candidates at a time: the same operations per pair in lanes; the four noted at once, their flags as
+  // bit masks, the touching ones' indices written by a table of which lanes each mask holds (four stores
+  // from n on, of which the ones past the touching are overwritten later: n + 3 < 4 + p - begin <= kSize).
   if constexpr (!kPeriodic) {
     const Lane4 one_reach = Lane4{0, 0, 0, 0} + (one_radius + one_radius);
     for (; p + 4 <= end; p += 4) {
@@ -239,7 +262,18 @@ void touchingPairs(const Periodicity& periodicity, const Spheres& spheres, PairC
       const Lane4 dist2 = d.x * d.x + d.y * d.y + d.z * d.z;
       const int near = _mm256_movemask_pd(reinterpret_cast<__m256d>(dist2 < reach * reach));
       const int not_a_number = _mm256_movemask_pd(reinterpret_cast<__m256d>(dist2 != dist2));
-      for (int l = 0; l < 4; ++l) note(p + l, (near >> l) & 1, (not_a_number >> l) & 1);
+      std::uint32_t flags;
+      std::memcpy(&flags, touching + p, sizeof flags);
+      const int was =
+          ~_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_cvtsi32_si128(static_cast<int>(flags)), _mm_setzero_si128())) & 0xf;
+      const int touches = near | (was & not_a_number);
+      if (const int separated = was & ~touches) [[unlikely]]
+        for (int l = 0; l < 4; ++l)
+          if ((separated >> l) & 1) pairs.history[p + l].setZero();
+      std::memcpy(touching + p, &kLaneMasks.bytes[touches], sizeof flags);
+      const __m256i lanes = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kLaneMasks.lanes[touches]));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(batch.index + n), _mm256_add_epi64(_mm256_set1_epi64x(p), lanes));
+      n += __builtin_popcount(touches);
     }
   }
 #endif
