@@ -75,9 +75,16 @@ void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, ThreadTeam* 
   const bool bounds = spheres.bounds_known;
   forEachMember(team, members, [&](int t, int members) {
     SphereMotion moved;
-    for (int b = shareBegin(n, t, members), end = shareBegin(n, t + 1, members); b < end; ++b) {
+    const int begin = shareBegin(n, t, members), end = shareBegin(n, t + 1, members);
+    // All the share's bodies moved before any sphere is placed: a body's turn is a chain of square roots, a
+    // sine and divisions that the placing of its spheres waits for, and the processor overlaps it with the
+    // next bodies' turns but not across the long placing in between. No body's motion reads another's, so the
+    // results are the same.
+    for (int b = begin; b < end; ++b) {
       kickBody(bodies, b, 0.5 * dt);
       driftBody(bodies, b, dt);
+    }
+    for (int b = begin; b < end; ++b) {
       if (bounds)
         placeActiveSpheres(bodies, spheres, b, moved);
       else
