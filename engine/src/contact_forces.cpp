@@ -102,7 +102,7 @@ struct LaneBatch {
 };
 
 // The touching pairs of one chunk of candidates (touchingPairs). Each one's spheres and bodies are read back
-// from the pair's index: the loop that finds them has no time to spare for them.
+// from the pair's index here rather than noted by the filter, which would write them for every candidate.
 struct PairBatch : LaneBatch<512> {
   Lane4 largest = {0, 0, 0, 0};  ///< largest overlap of the pairs evaluated, lane by lane
 

@@ -53,13 +53,6 @@ struct ContactLanes {
     tx[l] = t.x(); ty[l] = t.y(); tz[l] = t.z();
     damping[l] = damping_factor;
   }
-  /// Lanes from..3 as copies of lane 0, so that unused lanes compute something finite.
-  void pad(int from) {
-    for (int l = from; l < 4; ++l) {
-      Lane4* fields[] = {&nx, &ny, &nz, &overlap, &R_bar, &m_bar, &vx, &vy, &vz, &wx, &wy, &wz, &tx, &ty, &tz, &damping};
-      for (Lane4* f : fields) (*f)[l] = (*f)[0];
-    }
-  }
 };
 
 /// Force on i and rolling torque on i of four contacts.
