@@ -5,8 +5,11 @@
 // body, and after a barrier each thread sums its own bodies from the lists meant for it, the threads' lists in
 // turn. No two threads ever add into the same body, so the result does not depend on the thread count.
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 
-#include "contact_lanes.hpp"
+#include "vec3_lanes.hpp"
 #include "simulation_state.hpp"
 
 namespace cubepack {
@@ -35,162 +38,297 @@ struct ContactSink {
   }
 };
 
-// Touching contacts waiting for their law, in groups of four (contact_lanes.hpp): their kinematics, and what
-// the scatter needs besides the law's result. Filled lane by lane and evaluated when full, so that the lanes'
-// stores are long done when the law loads them as vectors.
+// Touching contacts waiting for their kinematics and law, in groups of four lanes: their indices, and a pair's
+// separation or a wall contact's normal and overlap, each field in an array of its own, so that a group's
+// four load as one vector. Evaluated when full: the kinematics of a group from gathers of the bodies' vectors
+// (vec3_lanes.hpp), the law (contact_lanes.hpp), then each contact's output and history and its
+// terms added into its bodies' sums, in the order of the contacts.
+template <int kSize>
 struct LaneBatch {
-  static constexpr int kGroups = 8, kSize = 4 * kGroups;
-  ContactLanes k[kGroups];
+  static_assert(kSize % 4 == 0);
+  static constexpr int kCapacity = kSize;
   int count = 0;
-  long index[kSize];   ///< pair or wall contact
-  int body_i[kSize], body_j[kSize];
-  Vec3 arm_i[kSize], arm_j[kSize];
-  double overlap[kSize];
+  alignas(32) long index[kSize];          ///< pair or wall contact
+  alignas(32) double geometry[4][kSize];  ///< a periodic pair's d and |d|^2; a wall contact's normal and overlap
   ContactSink sink;
 
-  ContactLanes& lanes(int slot) { return k[slot >> 2]; }
-
-  // Evaluate the law on the waiting contacts and write each one's output and history. Never inlined: the one
-  // compiled copy serves every call, so the compiler's choice of fused multiply-adds is the same for every
-  // contact, whether its batch is flushed full or at the end of a thread's share.
-  __attribute__((noinline)) void flush(const PairParameters& law, double dt, std::vector<ContactOutput>& out,
-                                       std::vector<Vec3>& history, bool two_bodies) {
-    if (count == 0) return;
-    const int groups = (count + 3) / 4;
-    if (count % 4) k[groups - 1].pad(count % 4);
-    // One loop for each kind of sink: with the test inside it, the compiler merged the two ways of adding into
-    // one slower for both.
-    if (sink.shares)
-      evaluateAndAdd<true>(groups, law, dt, out, history, two_bodies);
-    else
-      evaluateAndAdd<false>(groups, law, dt, out, history, two_bodies);
-    count = 0;
+  // The last group's unused slots as copies of its first, so that they gather valid data and compute
+  // something finite; their results are not written. Returns the number of groups.
+  int pad() {
+    const int groups = (count + 3) / 4, from = 4 * (groups - 1);
+    for (int s = count; s < 4 * groups; ++s) {
+      index[s] = index[from];
+      for (double* field : geometry) field[s] = field[from];
+    }
+    return groups;
   }
 
-  template <bool kSeveralThreads>
-  [[gnu::always_inline]] void evaluateAndAdd(int groups, const PairParameters& law, double dt,
-                                             std::vector<ContactOutput>& out, std::vector<Vec3>& history,
-                                             bool two_bodies) {
-    for (int g = 0; g < groups; ++g) {
-      ContactLanesOut f;
-      evaluateContactLanes(k[g], law, dt, f);
-      for (int l = 0; l < 4 && 4 * g + l < count; ++l) {
-        const int slot = 4 * g + l;
-        const Vec3 force(f.fx[l], f.fy[l], f.fz[l]), rolling(f.mx[l], f.my[l], f.mz[l]);
-        ContactOutput& o = out[index[slot]];
-        o.force_i = force;
-        o.overlap = overlap[slot];
-        history[index[slot]] = Vec3(k[g].tx[l], k[g].ty[l], k[g].tz[l]);
-        const Vec3 torque_i = arm_i[slot].cross(force) + rolling;
-        const Vec3 torque_j = two_bodies ? Vec3(-arm_j[slot].cross(force) - rolling) : Vec3::Zero();
-        if constexpr (!kSeveralThreads) {
-          sink.force[body_i[slot]] += force;
-          sink.torque[body_i[slot]] += torque_i;
-          if (two_bodies) {
-            sink.force[body_j[slot]] -= force;
-            sink.torque[body_j[slot]] += torque_j;
-          }
-        } else {
-          // Adding -force is subtracting force, bit for bit: the sums are those of one thread.
-          sink.add(body_i[slot], force, torque_i);
-          if (two_bodies) sink.add(body_j[slot], -force, torque_j);
+  // The law on the group of slots s..s+3, then each of its contacts' output, history and terms in turn.
+  template <bool kTwoBodies, bool kSeveralThreads>
+  [[gnu::always_inline]] void evaluateAndAdd(int s, ContactLanes& k, const Vec3Lanes& arm_i, const Vec3Lanes& arm_j,
+                                             const int (&body_i)[4], const int (&body_j)[4],
+                                             const PairParameters& law, double dt, std::vector<ContactOutput>& out,
+                                             std::vector<Vec3>& history) {
+    ContactLanesOut f;
+    evaluateContactLanes(k, law, dt, f);
+    const Vec3Lanes force{f.fx, f.fy, f.fz}, rolling{f.mx, f.my, f.mz};
+    Lane4 output[4];  // each contact's ContactOutput: force_i, overlap
+    transpose(f.fx, f.fy, f.fz, k.overlap, output);
+    const Vec3Rows forces = rows(force), histories = rows({k.tx, k.ty, k.tz});
+    const Vec3Rows torques_i = rows(cross(arm_i, force) + rolling);
+    const Vec3Rows torques_j = kTwoBodies ? rows(-cross(arm_j, force) - rolling) : Vec3Rows{};
+    const int lanes = std::min(4, count - s);
+    for (int l = 0; l < 4; ++l) {
+      if (l == lanes) break;
+      const long c = index[s + l];
+      const int bi = body_i[l], bj = body_j[l];
+      store4(out[c].force_i.data(), output[l]);
+      storeTo(history[c], histories.xy[l], histories.z[l]);
+      if constexpr (!kSeveralThreads) {
+        addTo(sink.force[bi], forces.xy[l], forces.z[l]);
+        addTo(sink.torque[bi], torques_i.xy[l], torques_i.z[l]);
+        if constexpr (kTwoBodies) {
+          subtractFrom(sink.force[bj], forces.xy[l], forces.z[l]);
+          addTo(sink.torque[bj], torques_j.xy[l], torques_j.z[l]);
         }
+      } else {
+        const Vec3 force_l(f.fx[l], f.fy[l], f.fz[l]);
+        // Adding -force is subtracting force, bit for bit: the sums are those of one thread.
+        sink.add(bi, force_l, Vec3(torques_i.xy[l][0], torques_i.xy[l][1], torques_i.z[l]));
+        if constexpr (kTwoBodies) sink.add(bj, -force_l, Vec3(torques_j.xy[l][0], torques_j.xy[l][1], torques_j.z[l]));
       }
     }
   }
 };
 
-// The pairs of [begin, end) that need the contact law or just separated: those whose spheres may overlap
-// (the test of sphereSphereForces with a relative margin of 1e-12, so it never drops a pair that test keeps)
-// and those touching at the last step. Written to `out` in order, without a branch per pair: most candidates
-// are apart, and which ones is no pattern a branch predictor can learn. Returns their number. With
-// kOneRadius every sphere has radius `one_radius`, and the radii are not read: loads of a partner's data are
-// what the search waits for, in no order the cache can foresee.
+// The touching pairs of one chunk of candidates (touchingPairs). Each one's spheres and bodies are read back
+// from the pair's index here rather than noted by the filter, which would write them for every candidate.
+struct PairBatch : LaneBatch<512> {
+  Lane4 largest = {0, 0, 0, 0};  ///< largest overlap of the pairs evaluated, lane by lane
+
+  // Never inlined, like WallBatch::flush: the one compiled copy serves every call. With kPeriodic the pairs'
+  // separations (minimum images) were stored by touchingPairs; without, d = pos_j - pos_i is taken again here
+  // from the centres the kinematics gather anyway.
+  template <bool kPeriodic>
+  __attribute__((noinline)) void flush(const PairParameters& law, double dt, const Bodies& bodies,
+                                       const Spheres& spheres, PairContacts& pairs, const double* damping,
+                                       bool one_radius) {
+    if (count == 0) return;
+    const int groups = pad();
+    const Lane4 r = Lane4{0, 0, 0, 0} + spheres.min_radius;
+    for (int g = 0; g < groups; ++g) {
+      const int s = 4 * g;
+      const long* c = index + s;
+      const int sphere_i[4] = {pairs.first[c[0]], pairs.first[c[1]], pairs.first[c[2]], pairs.first[c[3]]};
+      const int sphere_j[4] = {pairs.list.partner[c[0]], pairs.list.partner[c[1]], pairs.list.partner[c[2]],
+                               pairs.list.partner[c[3]]};
+      const int body_i[4] = {pairs.bodies[c[0]][0], pairs.bodies[c[1]][0], pairs.bodies[c[2]][0], pairs.bodies[c[3]][0]};
+      const int body_j[4] = {pairs.bodies[c[0]][1], pairs.bodies[c[1]][1], pairs.bodies[c[2]][1], pairs.bodies[c[3]][1]};
+      // As the scalar kinematics: d / |d|, the overlap, the contact point, the arms from the bodies' centres
+      // (across a periodic boundary sphere j's image sits at pos[i] + d), v_j + w_j x arm_j - v_i - w_i x arm_i.
+      const Vec3Lanes pos_i = gather(spheres.pos.data(), sphere_i), pos_j = gather(spheres.pos.data(), sphere_j);
+      Vec3Lanes d;
+      Lane4 dist2;
+      if constexpr (kPeriodic) {
+        d = {load4(geometry[0] + s), load4(geometry[1] + s), load4(geometry[2] + s)};
+        dist2 = load4(geometry[3] + s);
+      } else {
+        d = pos_j - pos_i;
+        dist2 = d.x * d.x + d.y * d.y + d.z * d.z;
+      }
+      const Lane4 dist = sqrt4(dist2);
+      const Lane4 ri = one_radius ? r : gather(spheres.radius.data(), sphere_i);
+      const Lane4 rj = one_radius ? r : gather(spheres.radius.data(), sphere_j);
+      const Vec3Lanes normal = d / dist;
+      const Lane4 overlap = ri + rj - dist;
+      const Vec3Lanes point = pos_i + (ri - 0.5 * overlap) * normal;
+      const Vec3Lanes arm_i = point - gather(bodies.x.data(), body_i);
+      const Vec3Lanes arm_j = (pos_j - gather(bodies.x.data(), body_j)) + (point - pos_i - d);
+      const Vec3Lanes v_i = gather(bodies.v.data(), body_i), v_j = gather(bodies.v.data(), body_j);
+      const Vec3Lanes w_i = gather(bodies.w.data(), body_i), w_j = gather(bodies.w.data(), body_j);
+      const Vec3Lanes v = v_j + cross(w_j, arm_j) - v_i - cross(w_i, arm_i), w = w_i - w_j;
+      const Vec3Lanes t = gather(pairs.history.data(), c);
+      ContactLanes k{normal.x, normal.y, normal.z, overlap, ri * rj / (ri + rj),
+                     1.0 / (gather(bodies.inv_mass.data(), body_i) + gather(bodies.inv_mass.data(), body_j)),
+                     v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
+                     damping ? gather(damping, c) : Lane4{1, 1, 1, 1}};
+      largest = select4(overlap, largest, largest < overlap);
+      // One loop for each kind of sink: with the test inside it, the compiler merged the two ways of adding
+      // into one slower for both.
+      if (sink.shares)
+        evaluateAndAdd<true, true>(s, k, arm_i, arm_j, body_i, body_j, law, dt, pairs.out, pairs.history);
+      else
+        evaluateAndAdd<true, false>(s, k, arm_i, arm_j, body_i, body_j, law, dt, pairs.out, pairs.history);
+    }
+    count = 0;
+  }
+};
+
+// Sphere-wall contacts: body i is the sphere's, the wall moves at its own velocity and has no body.
+struct WallBatch : LaneBatch<32> {
+  alignas(32) int sphere[32], wall[32], body[32];
+  alignas(32) double radius[32];
+
+  __attribute__((noinline)) void flush(const PairParameters& law, double dt, const Bodies& bodies,
+                                       const Spheres& spheres, WallContacts& contacts, const Walls& walls,
+                                       const double* damping) {
+    if (count == 0) return;
+    const int groups = pad();
+    for (int s = count; s < 4 * groups; ++s) {
+      const int from = 4 * (groups - 1);
+      sphere[s] = sphere[from];
+      wall[s] = wall[from];
+      body[s] = body[from];
+      radius[s] = radius[from];
+    }
+    for (int g = 0; g < groups; ++g) {
+      const int s = 4 * g;
+      const int b[4] = {body[s], body[s + 1], body[s + 2], body[s + 3]};
+      const Vec3Lanes normal{load4(geometry[0] + s), load4(geometry[1] + s), load4(geometry[2] + s)};
+      const Lane4 overlap = load4(geometry[3] + s), r = load4(radius + s);
+      const Vec3Lanes point = gather(spheres.pos.data(), sphere + s) + (r - 0.5 * overlap) * normal;
+      const Vec3Lanes arm = point - gather(bodies.x.data(), b);
+      const Vec3Lanes w = gather(bodies.w.data(), b);
+      const Vec3Lanes v = gather(walls.velocity.data(), wall + s) - gather(bodies.v.data(), b) - cross(w, arm);
+      const Vec3Lanes t = gather(contacts.history.data(), index + s);
+      ContactLanes k{normal.x, normal.y, normal.z, overlap, r, 1.0 / gather(bodies.inv_mass.data(), b),
+                     v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
+                     damping ? gather(damping, index + s) : Lane4{1, 1, 1, 1}};
+      if (sink.shares)
+        evaluateAndAdd<false, true>(s, k, arm, arm, b, b, law, dt, contacts.out, contacts.history);
+      else
+        evaluateAndAdd<false, false>(s, k, arm, arm, b, b, law, dt, contacts.out, contacts.history);
+    }
+    count = 0;
+  }
+};
+
+static_assert(sizeof(ContactOutput) == 4 * sizeof(double), "a contact's output is stored as one row of four");
+
+#ifdef __AVX2__
+// For each mask of four lanes: the lanes it holds, in order, and its bits as four bytes of 0 or 1 (as the
+// flags of PairContacts::touching lie in memory, lane 0 first).
+struct LaneMasks {
+  long long lanes[16][4];
+  std::uint32_t bytes[16];
+};
+constexpr LaneMasks kLaneMasks = [] {
+  LaneMasks t{};
+  for (int m = 0; m < 16; ++m)
+    for (int l = 0, k = 0; l < 4; ++l)
+      if ((m >> l) & 1) {
+        t.lanes[m][k++] = l;
+        t.bytes[m] |= std::uint32_t{1} << (8 * l);
+      }
+  return t;
+}();
+#endif
+
+// The touching pairs of [begin, end), those with |d|^2 < (r_i + r_j)^2, into the batch in order (with
+// kPeriodic their separations d, the minimum images, and |d|^2 too); a pair that touched at the last step and
+// is apart now ends its history. Without a branch per pair: most candidates are apart, and which ones is no
+// pattern a branch predictor can learn. With kOneRadius every sphere has radius `one_radius`, and the radii
+// are not read: loads of a partner's data are what the search waits for, in no order the cache can foresee.
 template <bool kPeriodic, bool kOneRadius>
-int pairsToEvaluate(const Periodicity& periodicity, const Spheres& spheres, const PairContacts& pairs, long begin,
-                    long end, double one_radius, long* out) {
+void touchingPairs(const Periodicity& periodicity, const Spheres& spheres, PairContacts& pairs, long begin, long end,
+                   double one_radius, PairBatch& batch) {
   const int* first = pairs.first.data();
   const int* partner = pairs.list.partner.data();
-  const unsigned char* touching = pairs.touching.data();
+  unsigned char* touching = pairs.touching.data();
   const double* radius = spheres.radius.data();
   const Vec3* pos = spheres.pos.data();
-  int n = 0;
-  for (long p = begin; p < end; ++p) {
+  int n = batch.count;
+  // A separation that is not a number counts as touching for a pair that touched, as it always has (the step
+  // then stops at its finite check).
+  const auto note = [&](long p, bool near, bool not_a_number) {
+    const bool was = touching[p] != 0;
+    const bool touches = near | (was & not_a_number);
+    batch.index[n] = p;
+    if (was & !touches) [[unlikely]]
+      pairs.history[p].setZero();
+    touching[p] = touches;
+    n += touches;
+  };
+  long p = begin;
+#ifdef __AVX2__
+  // Four candidates at a time: the same operations per pair in lanes; the four noted at once, their flags as
+  // bit masks, the touching ones' indices written by a table of which lanes each mask holds (four stores
+  // from n on, of which the ones past the touching are overwritten later: n + 3 < 4 + p - begin <= kSize).
+  if constexpr (!kPeriodic) {
+    const Lane4 one_reach = Lane4{0, 0, 0, 0} + (one_radius + one_radius);
+    for (; p + 4 <= end; p += 4) {
+      const Vec3Lanes d = gather(pos, partner + p) - gather(pos, first + p);
+      const Lane4 reach = kOneRadius ? one_reach : gather(radius, first + p) + gather(radius, partner + p);
+      const Lane4 dist2 = d.x * d.x + d.y * d.y + d.z * d.z;
+      const int near = _mm256_movemask_pd(reinterpret_cast<__m256d>(dist2 < reach * reach));
+      const int not_a_number = _mm256_movemask_pd(reinterpret_cast<__m256d>(dist2 != dist2));
+      std::uint32_t flags;
+      std::memcpy(&flags, touching + p, sizeof flags);
+      const int was =
+          ~_mm_movemask_epi8(_mm_cmpeq_epi8(_mm_cvtsi32_si128(static_cast<int>(flags)), _mm_setzero_si128())) & 0xf;
+      const int touches = near | (was & not_a_number);
+      if (const int separated = was & ~touches) [[unlikely]]
+        for (int l = 0; l < 4; ++l)
+          if ((separated >> l) & 1) pairs.history[p + l].setZero();
+      std::memcpy(touching + p, &kLaneMasks.bytes[touches], sizeof flags);
+      const __m256i lanes = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(kLaneMasks.lanes[touches]));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(batch.index + n), _mm256_add_epi64(_mm256_set1_epi64x(p), lanes));
+      n += __builtin_popcount(touches);
+    }
+  }
+#endif
+  for (; p < end; ++p) {
     const int i = first[p], j = partner[p];
     Vec3 d = pos[j] - pos[i];
     if constexpr (kPeriodic) d = periodicity.minimumImage(d);
     const double reach = kOneRadius ? one_radius + one_radius : radius[i] + radius[j];
-    const bool near = d.x() * d.x() + d.y() * d.y() + d.z() * d.z() < reach * reach * (1 + 1e-12);
-    out[n] = p;
-    n += near | (touching[p] != 0);
+    const double dist2 = d.x() * d.x() + d.y() * d.y() + d.z() * d.z();
+    if constexpr (kPeriodic) {
+      batch.geometry[0][n] = d.x();
+      batch.geometry[1][n] = d.y();
+      batch.geometry[2][n] = d.z();
+      batch.geometry[3][n] = dist2;
+    }
+    note(p, dist2 < reach * reach, std::isnan(dist2));
   }
-  return n;
+  batch.count = n;
 }
 
 // Called by every member of the team with its share of the pairs; `largest` is the member's own.
 void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
                         long begin, long end, double& largest, ContactSink sink) {
   const double dt = m.settings.time_step;
-  LaneBatch batch;
+  PairBatch batch;
   batch.sink = sink;
   const bool one_radius = spheres.min_radius == spheres.max_radius;  // mono-sized element spheres
   const double r = spheres.min_radius;
-  constexpr long kChunk = 512;
-  long selected[kChunk];
-  for (long chunk = begin; chunk < end; chunk += kChunk) {
-    const long chunk_end = std::min(end, chunk + kChunk);
-    const int count =
-        m.periodicity.any()
-            ? (one_radius ? pairsToEvaluate<true, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, selected)
-                          : pairsToEvaluate<true, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, selected))
-            : (one_radius ? pairsToEvaluate<false, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, selected)
-                          : pairsToEvaluate<false, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, selected));
-    for (int s = 0; s < count; ++s) {
-      const long p = selected[s];
-      const int i = pairs.first[p], j = pairs.list.partner[p];
-      const double ri = one_radius ? r : spheres.radius[i], rj = one_radius ? r : spheres.radius[j];
-      const Vec3 d = m.periodicity.minimumImage(spheres.pos[j] - spheres.pos[i]);
-      const double dist2 = d.squaredNorm();
-      if (dist2 >= (ri + rj) * (ri + rj)) {
-        // Apart: nothing is written, unless the pair just separated, whose history ends.
-        if (pairs.touching[p]) {
-          pairs.history[p].setZero();
-          pairs.touching[p] = 0;
-        }
-        continue;
-      }
-      pairs.touching[p] = 1;
-      const auto [bi, bj] = pairs.bodies[p];
-      const double dist = std::sqrt(dist2);
-      const Vec3 normal = d / dist;
-      const double overlap = ri + rj - dist;
-      const Vec3 point = spheres.pos[i] + (ri - 0.5 * overlap) * normal;
-      // Across a periodic boundary sphere j's image sits at pos[i] + d: its arm is taken from there.
-      const int l = batch.count++;
-      const Vec3 arm_i = point - bodies.x[bi], arm_j = (spheres.pos[j] - bodies.x[bj]) + (point - spheres.pos[i] - d);
-      batch.lanes(l).set(l & 3, normal, overlap, ri * rj / (ri + rj), 1.0 / (bodies.inv_mass[bi] + bodies.inv_mass[bj]),
-                  bodies.v[bj] + bodies.w[bj].cross(arm_j) - bodies.v[bi] - bodies.w[bi].cross(arm_i),
-                  bodies.w[bi] - bodies.w[bj], pairs.history[p],
-                  m.particle_pair.damping_per_pair ? pairs.damping[p] : 1.0);
-      batch.index[l] = p;
-      batch.body_i[l] = bi;
-      batch.body_j[l] = bj;
-      batch.arm_i[l] = arm_i;
-      batch.arm_j[l] = arm_j;
-      batch.overlap[l] = overlap;
-      if (batch.count == LaneBatch::kSize) batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
-      largest = std::max(largest, overlap);
+  const double* damping = m.particle_pair.damping_per_pair ? pairs.damping.data() : nullptr;
+  for (long chunk = begin; chunk < end; chunk += PairBatch::kCapacity) {
+    const long chunk_end = std::min<long>(end, chunk + PairBatch::kCapacity);
+    if (m.periodicity.any()) {
+      if (one_radius)
+        touchingPairs<true, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
+      else
+        touchingPairs<true, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
+      batch.flush<true>(m.particle_pair, dt, bodies, spheres, pairs, damping, one_radius);
+    } else {
+      if (one_radius)
+        touchingPairs<false, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
+      else
+        touchingPairs<false, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
+      batch.flush<false>(m.particle_pair, dt, bodies, spheres, pairs, damping, one_radius);
     }
   }
-  batch.flush(m.particle_pair, dt, pairs.out, pairs.history, true);
+  for (int l = 0; l < 4; ++l) largest = std::max(largest, batch.largest[l]);
 }
 
 void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
                       const Walls& walls, long begin, long end, double& largest, ContactSink sink) {
   const double dt = m.settings.time_step;
-  LaneBatch batch;
+  WallBatch batch;
   batch.sink = sink;
   const bool one_radius = spheres.min_radius == spheres.max_radius;  // as in sphereSphereForces
+  const double* damping = m.wall_pair.damping_per_pair ? contacts.damping.data() : nullptr;
   for (long c = begin; c < end; ++c) {
     const int i = contacts.sphere[c], wall = contacts.wall[c];
     const double r = one_radius ? spheres.min_radius : spheres.radius[i];
@@ -204,21 +342,20 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
       continue;
     }
     contacts.touching[c] = 1;
-    const int b = contacts.body[c];
-    const Vec3 point = spheres.pos[i] + (r - 0.5 * overlap) * normal;
-    const Vec3 arm = point - bodies.x[b];
     const int l = batch.count++;
-    batch.lanes(l).set(l & 3, normal, overlap, r, 1.0 / bodies.inv_mass[b], walls.velocity[wall] - bodies.v[b] - bodies.w[b].cross(arm),
-                bodies.w[b], contacts.history[c], m.wall_pair.damping_per_pair ? contacts.damping[c] : 1.0);
     batch.index[l] = c;
-    batch.body_i[l] = b;
-    batch.body_j[l] = -1;  // no second body
-    batch.arm_i[l] = arm;
-    batch.overlap[l] = overlap;
-    if (batch.count == LaneBatch::kSize) batch.flush(m.wall_pair, dt, contacts.out, contacts.history, false);
+    batch.sphere[l] = i;
+    batch.wall[l] = wall;
+    batch.body[l] = contacts.body[c];
+    batch.geometry[0][l] = normal.x();
+    batch.geometry[1][l] = normal.y();
+    batch.geometry[2][l] = normal.z();
+    batch.geometry[3][l] = overlap;
+    batch.radius[l] = r;
+    if (batch.count == WallBatch::kCapacity) batch.flush(m.wall_pair, dt, bodies, spheres, contacts, walls, damping);
     largest = std::max(largest, overlap);
   }
-  batch.flush(m.wall_pair, dt, contacts.out, contacts.history, false);
+  batch.flush(m.wall_pair, dt, bodies, spheres, contacts, walls, damping);
 }
 
 // Member u's mixed bodies: their sums from the shares every member listed for u, pairs before walls and members

@@ -53,13 +53,6 @@ struct ContactLanes {
     tx[l] = t.x(); ty[l] = t.y(); tz[l] = t.z();
     damping[l] = damping_factor;
   }
-  /// Lanes from..3 as copies of lane 0, so that unused lanes compute something finite.
-  void pad(int from) {
-    for (int l = from; l < 4; ++l) {
-      Lane4* fields[] = {&nx, &ny, &nz, &overlap, &R_bar, &m_bar, &vx, &vy, &vz, &wx, &wy, &wz, &tx, &ty, &tz, &damping};
-      for (Lane4* f : fields) (*f)[l] = (*f)[0];
-    }
-  }
 };
 
 /// Force on i and rolling torque on i of four contacts.
@@ -70,8 +63,9 @@ struct ContactLanesOut {
 
 inline Lane4 select4(Lane4 a, Lane4 b, decltype(Lane4{} < Lane4{}) mask) { return mask ? a : b; }
 
-/// The law of evaluateContact on four contacts; the histories in `k` are advanced in place.
-inline void evaluateContactLanes(ContactLanes& k, const PairParameters& p, double dt, ContactLanesOut& out) {
+/// The law of evaluateContact on four contacts; the histories in `k` are advanced in place. Always inlined: as
+/// a call it kept the four contacts' kinematics in memory and made the caller reload every pointer after it.
+[[gnu::always_inline]] inline void evaluateContactLanes(ContactLanes& k, const PairParameters& p, double dt, ContactLanesOut& out) {
   const Lane4 zero = {0, 0, 0, 0};
   const Lane4 one = {1, 1, 1, 1};
   const Lane4 a = sqrt4(k.R_bar * k.overlap);  // contact radius (m)
