@@ -27,6 +27,7 @@ add_library(cubepack_render
   src/coordination_legend.cpp
   src/container_walls.cpp
   src/packing_image.cpp
+  src/chart_scene.cpp
   src/density_plot.cpp
   src/xy_chart.cpp
   src/wall_order_plot.cpp

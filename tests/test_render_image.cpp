@@ -11,6 +11,7 @@
 #include "cubepack/render/density_plot.hpp"
 #include "cubepack/render/packing_image.hpp"
 #include "cubepack/render/png_bytes.hpp"
+#include "cubepack/render/xy_chart.hpp"
 
 using namespace cubepack;
 using namespace cubepack::render;
@@ -198,6 +199,47 @@ TEST(RenderImage, DensityPlotShowsTheSeries) {
   EXPECT_EQ(image.height, 600);
   // The density line is blue: many clearly blue pixels.
   EXPECT_GT(dominated(image, 2, 0, image.width, 0, image.height), 300);
+}
+
+TEST(RenderImage, ChartDrawsItsPointsAtTheirTicks) {
+  // The points of a Γ study, each with an error bar; the axis's grid lines lie at every second Γ, so the bars
+  // at Γ = 2, 6, 16 and 32 must lie on grid lines. Drawn once, the chart had its data 11 pixels (0.3 in Γ)
+  // left of their ticks: the plots took their place from the axes' layout before the labels were measured.
+  const std::vector<double> gammas = {1.5, 2, 2.5, 3, 6, 16, 32};
+  ChartSeries s;
+  s.label = "final";
+  for (std::size_t i = 0; i < gammas.size(); ++i) {
+    s.x.push_back(gammas[i]);
+    s.y.push_back(0.69 + 0.005 * static_cast<double>(i));
+    s.y_error.push_back(0.01);
+  }
+  const RgbImage image = decodePng(kept("chart.png", chartPng({s}, {"ticks", "vibration.gamma", "density", {}, 1280, 960})));
+  ASSERT_EQ(image.width, 1280);
+  auto count = [&](int x, auto is) {
+    int n = 0;
+    for (int y = 0; y < image.height; ++y) n += is(image.at(x, y));
+    return n;
+  };
+  const auto grid = [](const std::uint8_t* p) {  // VTK's light grey grid
+    return std::abs(p[0] - p[1]) < 3 && std::abs(p[1] - p[2]) < 3 && p[0] > 200 && p[0] < 250;
+  };
+  const auto bar = [](const std::uint8_t* p) { return p[2] > 150 && p[0] < 80 && p[1] < 120; };  // the series' blue
+  std::vector<int> grid_columns;
+  std::vector<std::vector<int>> bars;  // runs of adjacent columns holding a bar
+  for (int x = 0; x < image.width; ++x) {
+    if (count(x, grid) > image.height / 3) grid_columns.push_back(x);
+    if (count(x, bar) > 40) {
+      if (bars.empty() || bars.back().back() != x - 1) bars.emplace_back();
+      bars.back().push_back(x);
+    }
+  }
+  ASSERT_EQ(bars.size(), gammas.size());
+  for (std::size_t i : {1, 4, 5, 6}) {
+    const double centre = 0.5 * (bars[i].front() + bars[i].back());
+    const bool on_grid =
+        std::any_of(grid_columns.begin(), grid_columns.end(), [&](int g) { return std::abs(g - centre) <= 1.5; });
+    EXPECT_TRUE(on_grid) << "the bar of Γ = " << gammas[i] << " (column " << centre << ") is on no grid line";
+  }
 }
 
 TEST(RenderImage, RejectsAnImpossibleSize) {

@@ -3,8 +3,6 @@
 #include <vtkAxis.h>
 #include <vtkChartLegend.h>
 #include <vtkChartXY.h>
-#include <vtkContextActor.h>
-#include <vtkContextScene.h>
 #include <vtkDoubleArray.h>
 #include <vtkNew.h>
 #include <vtkPen.h>
@@ -18,6 +16,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "chart_scene.hpp"
 #include "cubepack/render/render_service.hpp"
 
 namespace cubepack::render {
@@ -120,12 +119,7 @@ std::vector<std::uint8_t> densityPlotPng(const std::vector<ProgressRecord>& seri
       axis->GetTitleProperties()->SetFontSize(font);
       axis->GetLabelProperties()->SetFontSize(font - 2);
     }
-    vtkNew<vtkContextScene> scene;
-    scene->AddItem(chart);
-    vtkNew<vtkContextActor> actor;
-    actor->SetScene(scene);
-    scene->SetRenderer(renderer);
-    renderer->AddActor(actor);
+    showLaidOut(*chart, *renderer, window);
   });
 }
 

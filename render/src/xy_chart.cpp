@@ -3,8 +3,6 @@
 #include <vtkAxis.h>
 #include <vtkChartLegend.h>
 #include <vtkChartXY.h>
-#include <vtkContextActor.h>
-#include <vtkContextScene.h>
 #include <vtkDoubleArray.h>
 #include <vtkNew.h>
 #include <vtkPen.h>
@@ -20,6 +18,7 @@
 #include <cmath>
 #include <limits>
 
+#include "chart_scene.hpp"
 #include "cubepack/render/render_service.hpp"
 
 namespace cubepack::render {
@@ -167,12 +166,7 @@ std::vector<std::uint8_t> chartPng(const std::vector<ChartSeries>& series, const
       axis->GetTitleProperties()->SetFontSize(font);
       axis->GetLabelProperties()->SetFontSize(font - 2);
     }
-    vtkNew<vtkContextScene> scene;
-    scene->AddItem(chart);
-    vtkNew<vtkContextActor> actor;
-    actor->SetScene(scene);
-    scene->SetRenderer(renderer);
-    renderer->AddActor(actor);
+    showLaidOut(*chart, *renderer, window);
   });
 }
 
