@@ -312,7 +312,7 @@ TEST(Study, ExampleStudiesReadAndExpand) {
     EXPECT_GE(study.members.size(), 3u) << entry.path();
     ++studies;
   }
-  EXPECT_EQ(studies, 19);
+  EXPECT_EQ(studies, 20);
 }
 
 // ---- the command ----
