@@ -1,13 +1,15 @@
 #!/usr/bin/env python3
 """The density of vibrated beds by phase of the vibration, from the members' series.csv.
 
-usage: density_by_phase.py STUDY_OUT [CYCLES [BINS]]
+usage: density_by_phase.py STUDY_OUT [STUDY_OUT ...] [--cycles N] [--bins B]
 
-For every finished member of the study folder STUDY_OUT, the mean density of its records in each of BINS equal
-parts of the vibration's cycle (default 4), over the last CYCLES cycles of the vibration (default 20); then, for
-each value of the study's varied field, the mean and sample standard deviation over its members. The phase is
-counted from the first record of the vibration. Only the standard library is used.
+For every finished member of the study folders (several: their members pooled by the values of the varied
+fields, e.g. the seeds 1-3 and 4-6 of a point in two studies), the mean density of its records in each of B
+equal parts of the vibration's cycle (default 4), over the last N cycles of the vibration (default 20); then,
+for each point, the mean and sample standard deviation over its members. The phase is counted from the first
+record of the vibration. Only the standard library is used.
 """
+import argparse
 import csv
 import json
 import statistics
@@ -30,28 +32,30 @@ def phase_means(series, frequency, cycles, bins):
 
 
 def main():
-    if len(sys.argv) < 2:
-        sys.exit(__doc__)
-    out = Path(sys.argv[1])
-    cycles = float(sys.argv[2]) if len(sys.argv) > 2 else 20
-    bins = int(sys.argv[3]) if len(sys.argv) > 3 else 4
-    study = json.load(open(out / "study.json"))
-    members = list(csv.DictReader(open(out / "members.csv")))
-    fields = [k for k in members[0] if k not in ("member", "name", "seed", "pour", "status") and "." in k]
-    groups = {}
-    for m in members:
-        folder = out / "members" / m["name"]
-        if m["status"] != "done":
-            continue
-        job = json.load(open(folder / "job.json"))
-        means = phase_means(folder / "series.csv", job["vibration"]["frequency"], cycles, bins)
-        if means:
-            groups.setdefault(tuple(m[f] for f in fields), []).append(means)
-    print(f"{study['name']}: density by phase (last {cycles:g} cycles, {bins} parts of a cycle)")
-    print("\t".join(fields + ["n"] + [f"phase {b}/{bins}" for b in range(bins)]))
-    for key, rows in groups.items():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("out", nargs="+", type=Path, help="study output folders")
+    parser.add_argument("--cycles", type=float, default=20)
+    parser.add_argument("--bins", type=int, default=4)
+    args = parser.parse_args()
+    groups, names, fields = {}, [], None
+    for out in args.out:
+        names.append(json.load(open(out / "study.json"))["name"])
+        members = list(csv.DictReader(open(out / "members.csv")))
+        fields = [k for k in members[0] if "." in k]  # the varied job fields, e.g. vibration.gamma
+        for m in members:
+            if m["status"] != "done":
+                continue
+            folder = out / "members" / m["name"]
+            job = json.load(open(folder / "job.json"))
+            means = phase_means(folder / "series.csv", job["vibration"]["frequency"], args.cycles, args.bins)
+            if means:
+                groups.setdefault(tuple(m[f] for f in fields), []).append(means)
+    print(f"{', '.join(names)}: density by phase (last {args.cycles:g} cycles, {args.bins} parts of a cycle)")
+    print("\t".join(fields + ["n"] + [f"phase {b}/{args.bins}" for b in range(args.bins)]))
+    for key in sorted(groups, key=lambda k: [float(v) if v.replace(".", "", 1).isdigit() else v for v in k]):
+        rows = groups[key]
         cols = []
-        for b in range(bins):
+        for b in range(args.bins):
             values = [r[b] for r in rows]
             sd = statistics.stdev(values) if len(values) > 1 else 0.0
             cols.append(f"{statistics.mean(values):.3f} +- {sd:.3f}")
