@@ -173,9 +173,8 @@ struct WallBatch : LaneBatch<32> {
                                        const Spheres& spheres, WallContacts& contacts, const Walls& walls,
                                        const double* damping) {
     if (count == 0) return;
-    const int groups = pad();
+    const int groups = pad(), from = 4 * (groups - 1);
     for (int s = count; s < 4 * groups; ++s) {
-      const int from = 4 * (groups - 1);
       sphere[s] = sphere[from];
       wall[s] = wall[from];
       body[s] = body[from];
@@ -303,22 +302,20 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
   const bool one_radius = spheres.min_radius == spheres.max_radius;  // mono-sized element spheres
   const double r = spheres.min_radius;
   const double* damping = m.particle_pair.damping_per_pair ? pairs.damping.data() : nullptr;
-  for (long chunk = begin; chunk < end; chunk += PairBatch::kCapacity) {
-    const long chunk_end = std::min<long>(end, chunk + PairBatch::kCapacity);
-    if (m.periodicity.any()) {
+  auto chunks = [&]<bool kPeriodic>() {
+    for (long chunk = begin; chunk < end; chunk += PairBatch::kCapacity) {
+      const long chunk_end = std::min<long>(end, chunk + PairBatch::kCapacity);
       if (one_radius)
-        touchingPairs<true, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
+        touchingPairs<kPeriodic, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
       else
-        touchingPairs<true, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
-      batch.flush<true>(m.particle_pair, dt, bodies, spheres, pairs, damping, one_radius);
-    } else {
-      if (one_radius)
-        touchingPairs<false, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
-      else
-        touchingPairs<false, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
-      batch.flush<false>(m.particle_pair, dt, bodies, spheres, pairs, damping, one_radius);
+        touchingPairs<kPeriodic, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
+      batch.template flush<kPeriodic>(m.particle_pair, dt, bodies, spheres, pairs, damping, one_radius);
     }
-  }
+  };
+  if (m.periodicity.any())
+    chunks.template operator()<true>();
+  else
+    chunks.template operator()<false>();
   for (int l = 0; l < 4; ++l) largest = std::max(largest, batch.largest[l]);
 }
 
