@@ -38,6 +38,25 @@ struct ContactSink {
   }
 };
 
+// The effective radius and mass that every contact shares when the element spheres have one radius and the
+// bodies one mass (the bench's beds, most jobs): then taken once for a batch instead of a division each for
+// every group of four; the same operations on the same numbers, so the same bits.
+struct OnePairKind {
+  bool radius = false, mass = false;
+  double R_bar = 0, m_bar = 0;  ///< of a sphere pair
+  double wall_m_bar = 0;        ///< of a sphere-wall contact
+
+  OnePairKind(const Bodies& bodies, const Spheres& spheres) {
+    const double r = spheres.min_radius, inv_mass = bodies.inv_mass.empty() ? 0 : bodies.inv_mass[0];
+    radius = spheres.min_radius == spheres.max_radius;
+    mass = !bodies.inv_mass.empty();
+    for (const double b : bodies.inv_mass) mass &= b == inv_mass;
+    R_bar = r * r / (r + r);
+    m_bar = 1.0 / (inv_mass + inv_mass);
+    wall_m_bar = 1.0 / inv_mass;
+  }
+};
+
 // Touching contacts waiting for their kinematics and law, in groups of four lanes: their indices, and a pair's
 // separation or a wall contact's normal and overlap, each field in an array of its own, so that a group's
 // four load as one vector. Evaluated when full: the kinematics of a group from gathers of the bodies' vectors
@@ -67,7 +86,7 @@ struct LaneBatch {
   template <bool kTwoBodies, bool kSeveralThreads>
   [[gnu::always_inline]] void evaluateAndAdd(int s, ContactLanes& k, const Vec3Lanes& arm_i, const Vec3Lanes& arm_j,
                                              const int (&body_i)[4], const int (&body_j)[4],
-                                             const PairParameters& law, double dt, std::vector<ContactOutput>& out,
+                                             const LanesLaw& law, double dt, std::vector<ContactOutput>& out,
                                              std::vector<Vec3>& history) {
     ContactLanesOut f;
     evaluateContactLanes(k, law, dt, f);
@@ -110,12 +129,14 @@ struct PairBatch : LaneBatch<512> {
   // separations (minimum images) were stored by touchingPairs; without, d = pos_j - pos_i is taken again here
   // from the centres the kinematics gather anyway.
   template <bool kPeriodic>
-  __attribute__((noinline)) void flush(const PairParameters& law, double dt, const Bodies& bodies,
+  __attribute__((noinline)) void flush(const PairParameters& parameters, double dt, const Bodies& bodies,
                                        const Spheres& spheres, PairContacts& pairs, const double* damping,
-                                       bool one_radius) {
+                                       const OnePairKind& one) {
     if (count == 0) return;
     const int groups = pad();
+    const LanesLaw law(parameters);
     const Lane4 r = Lane4{0, 0, 0, 0} + spheres.min_radius;
+    const Lane4 one_R_bar = Lane4{0, 0, 0, 0} + one.R_bar, one_m_bar = Lane4{0, 0, 0, 0} + one.m_bar;
     for (int g = 0; g < groups; ++g) {
       const int s = 4 * g;
       const long* c = index + s;
@@ -137,8 +158,8 @@ struct PairBatch : LaneBatch<512> {
         dist2 = d.x * d.x + d.y * d.y + d.z * d.z;
       }
       const Lane4 dist = sqrt4(dist2);
-      const Lane4 ri = one_radius ? r : gather(spheres.radius.data(), sphere_i);
-      const Lane4 rj = one_radius ? r : gather(spheres.radius.data(), sphere_j);
+      const Lane4 ri = one.radius ? r : gather(spheres.radius.data(), sphere_i);
+      const Lane4 rj = one.radius ? r : gather(spheres.radius.data(), sphere_j);
       const Vec3Lanes normal = d / dist;
       const Lane4 overlap = ri + rj - dist;
       const Vec3Lanes point = pos_i + (ri - 0.5 * overlap) * normal;
@@ -148,9 +169,10 @@ struct PairBatch : LaneBatch<512> {
       const Vec3Lanes w_i = gather(bodies.w.data(), body_i), w_j = gather(bodies.w.data(), body_j);
       const Vec3Lanes v = v_j + cross(w_j, arm_j) - v_i - cross(w_i, arm_i), w = w_i - w_j;
       const Vec3Lanes t = gather(pairs.history.data(), c);
-      ContactLanes k{normal.x, normal.y, normal.z, overlap, ri * rj / (ri + rj),
-                     1.0 / (gather(bodies.inv_mass.data(), body_i) + gather(bodies.inv_mass.data(), body_j)),
-                     v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
+      Lane4 R_bar = one_R_bar, m_bar = one_m_bar;
+      if (!one.radius) R_bar = ri * rj / (ri + rj);
+      if (!one.mass) m_bar = 1.0 / (gather(bodies.inv_mass.data(), body_i) + gather(bodies.inv_mass.data(), body_j));
+      ContactLanes k{normal.x, normal.y, normal.z, overlap, R_bar, m_bar, v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
                      damping ? gather(damping, c) : Lane4{1, 1, 1, 1}};
       largest = select4(overlap, largest, largest < overlap);
       // One loop for each kind of sink: with the test inside it, the compiler merged the two ways of adding
@@ -169,11 +191,13 @@ struct WallBatch : LaneBatch<32> {
   alignas(32) int sphere[32], wall[32], body[32];
   alignas(32) double radius[32];
 
-  __attribute__((noinline)) void flush(const PairParameters& law, double dt, const Bodies& bodies,
+  __attribute__((noinline)) void flush(const PairParameters& parameters, double dt, const Bodies& bodies,
                                        const Spheres& spheres, WallContacts& contacts, const Walls& walls,
-                                       const double* damping) {
+                                       const double* damping, const OnePairKind& one) {
     if (count == 0) return;
     const int groups = pad(), from = 4 * (groups - 1);
+    const LanesLaw law(parameters);
+    const Lane4 one_m_bar = Lane4{0, 0, 0, 0} + one.wall_m_bar;
     for (int s = count; s < 4 * groups; ++s) {
       sphere[s] = sphere[from];
       wall[s] = wall[from];
@@ -190,8 +214,9 @@ struct WallBatch : LaneBatch<32> {
       const Vec3Lanes w = gather(bodies.w.data(), b);
       const Vec3Lanes v = gather(walls.velocity.data(), wall + s) - gather(bodies.v.data(), b) - cross(w, arm);
       const Vec3Lanes t = gather(contacts.history.data(), index + s);
-      ContactLanes k{normal.x, normal.y, normal.z, overlap, r, 1.0 / gather(bodies.inv_mass.data(), b),
-                     v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
+      Lane4 m_bar = one_m_bar;
+      if (!one.mass) m_bar = 1.0 / gather(bodies.inv_mass.data(), b);
+      ContactLanes k{normal.x, normal.y, normal.z, overlap, r, m_bar, v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
                      damping ? gather(damping, index + s) : Lane4{1, 1, 1, 1}};
       if (sink.shares)
         evaluateAndAdd<false, true>(s, k, arm, arm, b, b, law, dt, contacts.out, contacts.history);
@@ -295,21 +320,20 @@ void touchingPairs(const Periodicity& periodicity, const Spheres& spheres, PairC
 
 // Called by every member of the team with its share of the pairs; `largest` is the member's own.
 void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
-                        long begin, long end, double& largest, ContactSink sink) {
+                        long begin, long end, const OnePairKind& one, double& largest, ContactSink sink) {
   const double dt = m.settings.time_step;
   PairBatch batch;
   batch.sink = sink;
-  const bool one_radius = spheres.min_radius == spheres.max_radius;  // mono-sized element spheres
   const double r = spheres.min_radius;
   const double* damping = m.particle_pair.damping_per_pair ? pairs.damping.data() : nullptr;
   auto chunks = [&]<bool kPeriodic>() {
     for (long chunk = begin; chunk < end; chunk += PairBatch::kCapacity) {
       const long chunk_end = std::min<long>(end, chunk + PairBatch::kCapacity);
-      if (one_radius)
+      if (one.radius)
         touchingPairs<kPeriodic, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
       else
         touchingPairs<kPeriodic, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
-      batch.template flush<kPeriodic>(m.particle_pair, dt, bodies, spheres, pairs, damping, one_radius);
+      batch.template flush<kPeriodic>(m.particle_pair, dt, bodies, spheres, pairs, damping, one);
     }
   };
   if (m.periodicity.any())
@@ -320,15 +344,15 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
 }
 
 void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
-                      const Walls& walls, long begin, long end, double& largest, ContactSink sink) {
+                      const Walls& walls, long begin, long end, const OnePairKind& one, double& largest,
+                      ContactSink sink) {
   const double dt = m.settings.time_step;
   WallBatch batch;
   batch.sink = sink;
-  const bool one_radius = spheres.min_radius == spheres.max_radius;  // as in sphereSphereForces
   const double* damping = m.wall_pair.damping_per_pair ? contacts.damping.data() : nullptr;
   for (long c = begin; c < end; ++c) {
     const int i = contacts.sphere[c], wall = contacts.wall[c];
-    const double r = one_radius ? spheres.min_radius : spheres.radius[i];
+    const double r = one.radius ? spheres.min_radius : spheres.radius[i];
     Vec3 normal;
     const double overlap = walls.geometry[wall].overlap(walls.shift[wall], spheres.pos[i], r, normal);
     if (overlap <= 0) {
@@ -349,10 +373,10 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
     batch.geometry[2][l] = normal.z();
     batch.geometry[3][l] = overlap;
     batch.radius[l] = r;
-    if (batch.count == WallBatch::kCapacity) batch.flush(m.wall_pair, dt, bodies, spheres, contacts, walls, damping);
+    if (batch.count == WallBatch::kCapacity) batch.flush(m.wall_pair, dt, bodies, spheres, contacts, walls, damping, one);
     largest = std::max(largest, overlap);
   }
-  batch.flush(m.wall_pair, dt, bodies, spheres, contacts, walls, damping);
+  batch.flush(m.wall_pair, dt, bodies, spheres, contacts, walls, damping, one);
 }
 
 // Member u's mixed bodies: their sums from the shares every member listed for u, pairs before walls and members
@@ -412,6 +436,7 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
     int bad = 0;
   };
   Slot slots[ThreadTeam::kMaxSize];
+  const OnePairKind one(bodies, spheres);
   if (m.particle_pair.damping_per_pair || m.wall_pair.damping_per_pair)
     pairDampingShares(m, bodies, spheres, pairs, wall_contacts, walls, team);
   if (members == 1) {
@@ -419,8 +444,8 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
     std::fill(bodies.T.begin(), bodies.T.end(), Vec3::Zero());
     const ContactSink sums{bodies.F_contact.data(), bodies.T.data()};
     double largest = 0;
-    sphereSphereForces(m, bodies, spheres, pairs, 0, pair_count, largest, sums);
-    sphereWallForces(m, bodies, spheres, wall_contacts, walls, 0, wall_count, largest, sums);
+    sphereSphereForces(m, bodies, spheres, pairs, 0, pair_count, one, largest, sums);
+    sphereWallForces(m, bodies, spheres, wall_contacts, walls, 0, wall_count, one, largest, sums);
     stats.max_overlap = std::max(stats.max_overlap, largest);
     int bad = -1;
     for (int b = 0; b < n; ++b) {
@@ -450,10 +475,10 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
       shares->to.resize(nt);
       for (std::vector<BodyShare>& list : shares->to) list.clear();
     }
-    sphereSphereForces(m, bodies, spheres, pairs, split.pair_start[t], split.pair_start[t + 1], largest,
+    sphereSphereForces(m, bodies, spheres, pairs, split.pair_start[t], split.pair_start[t + 1], one, largest,
                        ContactSink{bodies.F_contact.data(), bodies.T.data(), &pairs.shares[t], &split, t});
-    sphereWallForces(m, bodies, spheres, wall_contacts, walls, split.wall_start[t], split.wall_start[t + 1], largest,
-                     ContactSink{bodies.F_contact.data(), bodies.T.data(), &wall_contacts.shares[t], &split, t});
+    sphereWallForces(m, bodies, spheres, wall_contacts, walls, split.wall_start[t], split.wall_start[t + 1], one,
+                     largest, ContactSink{bodies.F_contact.data(), bodies.T.data(), &wall_contacts.shares[t], &split, t});
     team->barrier();
     sumBodies(bodies, pairs, wall_contacts, nt, t);
     int bad = n;

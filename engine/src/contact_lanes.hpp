@@ -63,9 +63,21 @@ struct ContactLanesOut {
 
 inline Lane4 select4(Lane4 a, Lane4 b, decltype(Lane4{} < Lane4{}) mask) { return mask ? a : b; }
 
+/// A pair's parameters with the slip distance's factor that depends on them alone, for a batch of groups to
+/// make once: a batch's stores go through pointers to doubles, which as far as the compiler can tell might
+/// change the caller's parameters, so it reloaded them and took this division again for every group.
+struct LanesLaw {
+  explicit LanesLaw(const PairParameters& pair)
+      : p(pair), slip_per_overlap(pair.mu_s > 0 ? pair.mu_s * pair.E_star / (4.0 * pair.G_star) : 0) {}
+  PairParameters p;
+  double slip_per_overlap;  ///< mu_s E* / (4 G*): the slip distance over the overlap (with sliding friction)
+};
+
 /// The law of evaluateContact on four contacts; the histories in `k` are advanced in place. Always inlined: as
 /// a call it kept the four contacts' kinematics in memory and made the caller reload every pointer after it.
-[[gnu::always_inline]] inline void evaluateContactLanes(ContactLanes& k, const PairParameters& p, double dt, ContactLanesOut& out) {
+[[gnu::always_inline]] inline void evaluateContactLanes(ContactLanes& k, const LanesLaw& law, double dt,
+                                                        ContactLanesOut& out) {
+  const PairParameters& p = law.p;
   const Lane4 zero = {0, 0, 0, 0};
   const Lane4 one = {1, 1, 1, 1};
   const Lane4 a = sqrt4(k.R_bar * k.overlap);  // contact radius (m)
@@ -98,7 +110,7 @@ inline Lane4 select4(Lane4 a, Lane4 b, decltype(Lane4{} < Lane4{}) mask) { retur
 
   if (p.mu_s > 0) {
     const auto active = F_n > zero;
-    const Lane4 dt_max = (p.mu_s * p.E_star / (4.0 * p.G_star)) * k.overlap;
+    const Lane4 dt_max = law.slip_per_overlap * k.overlap;
     const Lane4 F_limit = p.coulomb_on_total_normal ? F_n : F_cn;
     const Lane4 len = sqrt4(tx * tx + ty * ty + tz * tz);
     const auto sliding = len >= dt_max;
@@ -150,6 +162,11 @@ inline Lane4 select4(Lane4 a, Lane4 b, decltype(Lane4{} < Lane4{}) mask) { retur
     out.my = select4(s * wty, zero, rolling);
     out.mz = select4(s * wtz, zero, rolling);
   }
+}
+
+/// The same for a caller with the parameters alone.
+inline void evaluateContactLanes(ContactLanes& k, const PairParameters& p, double dt, ContactLanesOut& out) {
+  evaluateContactLanes(k, LanesLaw(p), dt, out);
 }
 
 }  // namespace cubepack
