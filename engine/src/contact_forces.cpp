@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "lane4x2.hpp"
 #include "vec3_lanes.hpp"
 #include "simulation_state.hpp"
 
@@ -72,9 +73,11 @@ struct LaneBatch {
   ContactSink sink;
 
   // The last group's unused slots as copies of its first, so that they gather valid data and compute
-  // something finite; their results are not written. Returns the number of groups.
+  // something finite; their results are not written; with kGroups = 2 a whole group of copies too, when the
+  // count of groups is odd. Returns the number of groups.
+  template <int kGroups = 1>
   int pad() {
-    const int groups = (count + 3) / 4, from = 4 * (groups - 1);
+    const int groups = kGroups * ((count + 4 * kGroups - 1) / (4 * kGroups)), from = 4 * ((count + 3) / 4 - 1);
     for (int s = count; s < 4 * groups; ++s) {
       index[s] = index[from];
       for (double* field : geometry) field[s] = field[from];
@@ -90,6 +93,14 @@ struct LaneBatch {
                                              std::vector<Vec3>& history) {
     ContactLanesOut f;
     evaluateContactLanes(k, law, dt, f);
+    add<kTwoBodies, kSeveralThreads>(s, k, f, arm_i, arm_j, body_i, body_j, out, history);
+  }
+
+  // The group of slots s..s+3 after its law: each of its contacts' output, history and terms in turn.
+  template <bool kTwoBodies, bool kSeveralThreads>
+  [[gnu::always_inline]] void add(int s, const ContactLanes& k, const ContactLanesOut& f, const Vec3Lanes& arm_i,
+                                  const Vec3Lanes& arm_j, const int (&body_i)[4], const int (&body_j)[4],
+                                  std::vector<ContactOutput>& out, std::vector<Vec3>& history) {
     const Vec3Lanes force{f.fx, f.fy, f.fz}, rolling{f.mx, f.my, f.mz};
     Lane4 output[4];  // each contact's ContactOutput: force_i, overlap
     transpose(f.fx, f.fy, f.fz, k.overlap, output);
@@ -125,6 +136,52 @@ struct LaneBatch {
 struct PairBatch : LaneBatch<512> {
   Lane4 largest = {0, 0, 0, 0};  ///< largest overlap of the pairs evaluated, lane by lane
 
+  // The kinematics of the group of slots s..s+3 (and its bodies, and the arms its torques take).
+  template <bool kPeriodic>
+  [[gnu::always_inline]] void kinematics(int s, const Bodies& bodies, const Spheres& spheres, const PairContacts& pairs,
+                                         const double* damping, const OnePairKind& one, Lane4 r, Lane4 one_R_bar,
+                                         Lane4 one_m_bar, ContactLanes& k, Vec3Lanes& arm_i, Vec3Lanes& arm_j,
+                                         int (&body_i)[4], int (&body_j)[4]) {
+    const long* c = index + s;
+    const int sphere_i[4] = {pairs.first[c[0]], pairs.first[c[1]], pairs.first[c[2]], pairs.first[c[3]]};
+    const int sphere_j[4] = {pairs.list.partner[c[0]], pairs.list.partner[c[1]], pairs.list.partner[c[2]],
+                             pairs.list.partner[c[3]]};
+    for (int l = 0; l < 4; ++l) {
+      body_i[l] = pairs.bodies[c[l]][0];
+      body_j[l] = pairs.bodies[c[l]][1];
+    }
+    // As the scalar kinematics: d / |d|, the overlap, the contact point, the arms from the bodies' centres
+    // (across a periodic boundary sphere j's image sits at pos[i] + d), v_j + w_j x arm_j - v_i - w_i x arm_i.
+    const Vec3Lanes pos_i = gather(spheres.pos.data(), sphere_i), pos_j = gather(spheres.pos.data(), sphere_j);
+    Vec3Lanes d;
+    Lane4 dist2;
+    if constexpr (kPeriodic) {
+      d = {load4(geometry[0] + s), load4(geometry[1] + s), load4(geometry[2] + s)};
+      dist2 = load4(geometry[3] + s);
+    } else {
+      d = pos_j - pos_i;
+      dist2 = d.x * d.x + d.y * d.y + d.z * d.z;
+    }
+    const Lane4 dist = sqrt4(dist2);
+    const Lane4 ri = one.radius ? r : gather(spheres.radius.data(), sphere_i);
+    const Lane4 rj = one.radius ? r : gather(spheres.radius.data(), sphere_j);
+    const Vec3Lanes normal = d / dist;
+    const Lane4 overlap = ri + rj - dist;
+    const Vec3Lanes point = pos_i + (ri - 0.5 * overlap) * normal;
+    arm_i = point - gather(bodies.x.data(), body_i);
+    arm_j = (pos_j - gather(bodies.x.data(), body_j)) + (point - pos_i - d);
+    const Vec3Lanes v_i = gather(bodies.v.data(), body_i), v_j = gather(bodies.v.data(), body_j);
+    const Vec3Lanes w_i = gather(bodies.w.data(), body_i), w_j = gather(bodies.w.data(), body_j);
+    const Vec3Lanes v = v_j + cross(w_j, arm_j) - v_i - cross(w_i, arm_i), w = w_i - w_j;
+    const Vec3Lanes t = gather(pairs.history.data(), c);
+    Lane4 R_bar = one_R_bar, m_bar = one_m_bar;
+    if (!one.radius) R_bar = ri * rj / (ri + rj);
+    if (!one.mass) m_bar = 1.0 / (gather(bodies.inv_mass.data(), body_i) + gather(bodies.inv_mass.data(), body_j));
+    k = {normal.x, normal.y, normal.z, overlap, R_bar, m_bar, v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
+         damping ? gather(damping, c) : Lane4{1, 1, 1, 1}};
+    largest = select4(overlap, largest, largest < overlap);
+  }
+
   // Never inlined, like WallBatch::flush: the one compiled copy serves every call. With kPeriodic the pairs'
   // separations (minimum images) were stored by touchingPairs; without, d = pos_j - pos_i is taken again here
   // from the centres the kinematics gather anyway.
@@ -133,54 +190,34 @@ struct PairBatch : LaneBatch<512> {
                                        const Spheres& spheres, PairContacts& pairs, const double* damping,
                                        const OnePairKind& one) {
     if (count == 0) return;
-    const int groups = pad();
+    const int groups = pad<2>();
     const LanesLaw law(parameters);
     const Lane4 r = Lane4{0, 0, 0, 0} + spheres.min_radius;
     const Lane4 one_R_bar = Lane4{0, 0, 0, 0} + one.R_bar, one_m_bar = Lane4{0, 0, 0, 0} + one.m_bar;
-    for (int g = 0; g < groups; ++g) {
-      const int s = 4 * g;
-      const long* c = index + s;
-      const int sphere_i[4] = {pairs.first[c[0]], pairs.first[c[1]], pairs.first[c[2]], pairs.first[c[3]]};
-      const int sphere_j[4] = {pairs.list.partner[c[0]], pairs.list.partner[c[1]], pairs.list.partner[c[2]],
-                               pairs.list.partner[c[3]]};
-      const int body_i[4] = {pairs.bodies[c[0]][0], pairs.bodies[c[1]][0], pairs.bodies[c[2]][0], pairs.bodies[c[3]][0]};
-      const int body_j[4] = {pairs.bodies[c[0]][1], pairs.bodies[c[1]][1], pairs.bodies[c[2]][1], pairs.bodies[c[3]][1]};
-      // As the scalar kinematics: d / |d|, the overlap, the contact point, the arms from the bodies' centres
-      // (across a periodic boundary sphere j's image sits at pos[i] + d), v_j + w_j x arm_j - v_i - w_i x arm_i.
-      const Vec3Lanes pos_i = gather(spheres.pos.data(), sphere_i), pos_j = gather(spheres.pos.data(), sphere_j);
-      Vec3Lanes d;
-      Lane4 dist2;
-      if constexpr (kPeriodic) {
-        d = {load4(geometry[0] + s), load4(geometry[1] + s), load4(geometry[2] + s)};
-        dist2 = load4(geometry[3] + s);
-      } else {
-        d = pos_j - pos_i;
-        dist2 = d.x * d.x + d.y * d.y + d.z * d.z;
+    for (int g = 0; g < groups; g += 2) {
+      // Two groups' kinematics, their laws side by side in eight lanes, then each group's results in turn.
+      ContactLanes k[2];
+      Vec3Lanes arm_i[2], arm_j[2];
+      int body_i[2][4], body_j[2][4];
+      for (int h = 0; h < 2; ++h)
+        kinematics<kPeriodic>(4 * (g + h), bodies, spheres, pairs, damping, one, r, one_R_bar, one_m_bar, k[h],
+                              arm_i[h], arm_j[h], body_i[h], body_j[h]);
+      ContactLanesOf<Lane4x2> both = sideBySide(k[0], k[1]);
+      ContactLanesOutOf<Lane4x2> f_both;
+      evaluateContactLanes(both, law, dt, f_both);
+      ContactLanesOut f[2];
+      histories(both, k[0], k[1]);
+      halves(f_both, f[0], f[1]);
+      for (int h = 0; h < 2; ++h) {
+        const int s = 4 * (g + h);
+        if (s >= count) break;  // a group of copies
+        // One loop for each kind of sink: with the test inside it, the compiler merged the two ways of adding
+        // into one slower for both.
+        if (sink.shares)
+          add<true, true>(s, k[h], f[h], arm_i[h], arm_j[h], body_i[h], body_j[h], pairs.out, pairs.history);
+        else
+          add<true, false>(s, k[h], f[h], arm_i[h], arm_j[h], body_i[h], body_j[h], pairs.out, pairs.history);
       }
-      const Lane4 dist = sqrt4(dist2);
-      const Lane4 ri = one.radius ? r : gather(spheres.radius.data(), sphere_i);
-      const Lane4 rj = one.radius ? r : gather(spheres.radius.data(), sphere_j);
-      const Vec3Lanes normal = d / dist;
-      const Lane4 overlap = ri + rj - dist;
-      const Vec3Lanes point = pos_i + (ri - 0.5 * overlap) * normal;
-      const Vec3Lanes arm_i = point - gather(bodies.x.data(), body_i);
-      const Vec3Lanes arm_j = (pos_j - gather(bodies.x.data(), body_j)) + (point - pos_i - d);
-      const Vec3Lanes v_i = gather(bodies.v.data(), body_i), v_j = gather(bodies.v.data(), body_j);
-      const Vec3Lanes w_i = gather(bodies.w.data(), body_i), w_j = gather(bodies.w.data(), body_j);
-      const Vec3Lanes v = v_j + cross(w_j, arm_j) - v_i - cross(w_i, arm_i), w = w_i - w_j;
-      const Vec3Lanes t = gather(pairs.history.data(), c);
-      Lane4 R_bar = one_R_bar, m_bar = one_m_bar;
-      if (!one.radius) R_bar = ri * rj / (ri + rj);
-      if (!one.mass) m_bar = 1.0 / (gather(bodies.inv_mass.data(), body_i) + gather(bodies.inv_mass.data(), body_j));
-      ContactLanes k{normal.x, normal.y, normal.z, overlap, R_bar, m_bar, v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
-                     damping ? gather(damping, c) : Lane4{1, 1, 1, 1}};
-      largest = select4(overlap, largest, largest < overlap);
-      // One loop for each kind of sink: with the test inside it, the compiler merged the two ways of adding
-      // into one slower for both.
-      if (sink.shares)
-        evaluateAndAdd<true, true>(s, k, arm_i, arm_j, body_i, body_j, law, dt, pairs.out, pairs.history);
-      else
-        evaluateAndAdd<true, false>(s, k, arm_i, arm_j, body_i, body_j, law, dt, pairs.out, pairs.history);
     }
     count = 0;
   }

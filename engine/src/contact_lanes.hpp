@@ -31,15 +31,16 @@ inline Lane4 sqrt4(Lane4 x) {
 #endif
 }
 
-/// Kinematics of four contacts (see ContactKinematics), component by component.
-struct ContactLanes {
-  Lane4 nx, ny, nz;     ///< unit normal from i to j (or to the wall)
-  Lane4 overlap;        ///< delta_n > 0 (m)
-  Lane4 R_bar, m_bar;   ///< effective radius (m) and mass (kg)
-  Lane4 vx, vy, vz;     ///< velocity of j relative to i at the contact point (m/s)
-  Lane4 wx, wy, wz;     ///< angular velocity of i minus that of j (rad/s)
-  Lane4 tx, ty, tz;     ///< tangential history delta_t (m): in, and out advanced as evaluateContact does
-  Lane4 damping;        ///< factor on both dashpots (ContactKinematics::damping)
+/// Kinematics of four contacts (see ContactKinematics), component by component; with L = Lane4x2, of eight.
+template <class L>
+struct ContactLanesOf {
+  L nx, ny, nz;     ///< unit normal from i to j (or to the wall)
+  L overlap;        ///< delta_n > 0 (m)
+  L R_bar, m_bar;   ///< effective radius (m) and mass (kg)
+  L vx, vy, vz;     ///< velocity of j relative to i at the contact point (m/s)
+  L wx, wy, wz;     ///< angular velocity of i minus that of j (rad/s)
+  L tx, ty, tz;     ///< tangential history delta_t (m): in, and out advanced as evaluateContact does
+  L damping;        ///< factor on both dashpots (ContactKinematics::damping)
 
   /// Lane l from one contact.
   void set(int l, const Vec3& n, double delta, double R, double m, const Vec3& v, const Vec3& w, const Vec3& t,
@@ -55,13 +56,20 @@ struct ContactLanes {
   }
 };
 
-/// Force on i and rolling torque on i of four contacts.
-struct ContactLanesOut {
-  Lane4 fx, fy, fz;
-  Lane4 mx, my, mz;
+using ContactLanes = ContactLanesOf<Lane4>;
+
+/// Force on i and rolling torque on i of four (or eight) contacts.
+template <class L>
+struct ContactLanesOutOf {
+  L fx, fy, fz;
+  L mx, my, mz;
 };
 
-inline Lane4 select4(Lane4 a, Lane4 b, decltype(Lane4{} < Lane4{}) mask) { return mask ? a : b; }
+using ContactLanesOut = ContactLanesOutOf<Lane4>;
+
+using Mask4 = decltype(Lane4{} < Lane4{});
+
+inline Lane4 select4(Lane4 a, Lane4 b, Mask4 mask) { return mask ? a : b; }
 
 /// A pair's parameters with the slip distance's factor that depends on them alone, for a batch of groups to
 /// make once: a batch's stores go through pointers to doubles, which as far as the compiler can tell might
@@ -75,32 +83,34 @@ struct LanesLaw {
 
 /// The law of evaluateContact on four contacts; the histories in `k` are advanced in place. Always inlined: as
 /// a call it kept the four contacts' kinematics in memory and made the caller reload every pointer after it.
-[[gnu::always_inline]] inline void evaluateContactLanes(ContactLanes& k, const LanesLaw& law, double dt,
-                                                        ContactLanesOut& out) {
+/// The same operations on every lane whatever L is, so a contact's result does not depend on L either.
+template <class L>
+[[gnu::always_inline]] inline void evaluateContactLanes(ContactLanesOf<L>& k, const LanesLaw& law, double dt,
+                                                        ContactLanesOutOf<L>& out) {
   const PairParameters& p = law.p;
-  const Lane4 zero = {0, 0, 0, 0};
-  const Lane4 one = {1, 1, 1, 1};
-  const Lane4 a = sqrt4(k.R_bar * k.overlap);  // contact radius (m)
+  const L zero{};
+  const L one = zero + 1.0;
+  const L a = sqrt4(k.R_bar * k.overlap);  // contact radius (m)
 
   // Normal: Hertz with the delta^(1/4) dashpot; the normal force never pulls.
-  const Lane4 F_cn = (4.0 / 3.0) * p.E_star * a * k.overlap;
-  const Lane4 v_n = k.vx * k.nx + k.vy * k.ny + k.vz * k.nz;
-  const Lane4 eta_n = p.c_n * sqrt4(12.0 * k.m_bar * p.E_star * a) * k.damping;
-  const Lane4 F_raw = F_cn - eta_n * v_n;
-  const Lane4 F_n = select4(F_raw, zero, F_raw > zero);
-  Lane4 fx = -F_n * k.nx, fy = -F_n * k.ny, fz = -F_n * k.nz;
+  const L F_cn = (4.0 / 3.0) * p.E_star * a * k.overlap;
+  const L v_n = k.vx * k.nx + k.vy * k.ny + k.vz * k.nz;
+  const L eta_n = p.c_n * sqrt4(12.0 * k.m_bar * p.E_star * a) * k.damping;
+  const L F_raw = F_cn - eta_n * v_n;
+  const L F_n = select4(F_raw, zero, F_raw > zero);
+  L fx = -F_n * k.nx, fy = -F_n * k.ny, fz = -F_n * k.nz;
 
   // Tangential: the history rotated into the tangent plane keeping its length, then advanced by v_t dt.
-  const Lane4 vtx = k.vx - v_n * k.nx, vty = k.vy - v_n * k.ny, vtz = k.vz - v_n * k.nz;
-  Lane4 tx = k.tx, ty = k.ty, tz = k.tz;
-  const Lane4 old_len = sqrt4(tx * tx + ty * ty + tz * tz);
-  const Lane4 t_n = tx * k.nx + ty * k.ny + tz * k.nz;
+  const L vtx = k.vx - v_n * k.nx, vty = k.vy - v_n * k.ny, vtz = k.vz - v_n * k.nz;
+  L tx = k.tx, ty = k.ty, tz = k.tz;
+  const L old_len = sqrt4(tx * tx + ty * ty + tz * tz);
+  const L t_n = tx * k.nx + ty * k.ny + tz * k.nz;
   tx = tx - t_n * k.nx;
   ty = ty - t_n * k.ny;
   tz = tz - t_n * k.nz;
-  const Lane4 proj_len = sqrt4(tx * tx + ty * ty + tz * tz);
+  const L proj_len = sqrt4(tx * tx + ty * ty + tz * tz);
   const auto projected = proj_len > zero;
-  const Lane4 keep = old_len / proj_len;
+  const L keep = old_len / proj_len;
   tx = select4(tx * keep, tx, projected);
   ty = select4(ty * keep, ty, projected);
   tz = select4(tz * keep, tz, projected);
@@ -110,26 +120,26 @@ struct LanesLaw {
 
   if (p.mu_s > 0) {
     const auto active = F_n > zero;
-    const Lane4 dt_max = law.slip_per_overlap * k.overlap;
-    const Lane4 F_limit = p.coulomb_on_total_normal ? F_n : F_cn;
-    const Lane4 len = sqrt4(tx * tx + ty * ty + tz * tz);
+    const L dt_max = law.slip_per_overlap * k.overlap;
+    const L F_limit = p.coulomb_on_total_normal ? F_n : F_cn;
+    const L len = sqrt4(tx * tx + ty * ty + tz * tz);
     const auto sliding = len >= dt_max;
     const auto partial = (len > zero) & ~sliding;
     // Gross sliding: the Coulomb force, the history held at the slip distance.
-    const Lane4 cap = dt_max / len;
-    const Lane4 stx = tx * cap, sty = ty * cap, stz = tz * cap;
-    const Lane4 coulomb = p.mu_s * F_limit;
-    const Lane4 sfx = fx + coulomb * (stx / dt_max), sfy = fy + coulomb * (sty / dt_max), sfz = fz + coulomb * (stz / dt_max);
+    const L cap = dt_max / len;
+    const L stx = tx * cap, sty = ty * cap, stz = tz * cap;
+    const L coulomb = p.mu_s * F_limit;
+    const L sfx = fx + coulomb * (stx / dt_max), sfy = fy + coulomb * (sty / dt_max), sfz = fz + coulomb * (stz / dt_max);
     // Partial slip: the Mindlin-Deresiewicz spring and its dashpot, capped at the Coulomb force.
-    const Lane4 one_minus = one - len / dt_max;
-    const Lane4 root = sqrt4(select4(one_minus, zero, partial));
-    const Lane4 F_ct = p.mu_s * F_cn * (one - one_minus * root);
-    const Lane4 eta_t = p.c_t * sqrt4(6.0 * p.mu_s * k.m_bar * F_cn * root / dt_max) * k.damping;
-    Lane4 ptx = F_ct * (tx / len) + eta_t * vtx, pty = F_ct * (ty / len) + eta_t * vty,
+    const L one_minus = one - len / dt_max;
+    const L root = sqrt4(select4(one_minus, zero, partial));
+    const L F_ct = p.mu_s * F_cn * (one - one_minus * root);
+    const L eta_t = p.c_t * sqrt4(6.0 * p.mu_s * k.m_bar * F_cn * root / dt_max) * k.damping;
+    L ptx = F_ct * (tx / len) + eta_t * vtx, pty = F_ct * (ty / len) + eta_t * vty,
           ptz = F_ct * (tz / len) + eta_t * vtz;
-    const Lane4 pt_len = sqrt4(ptx * ptx + pty * pty + ptz * ptz);
+    const L pt_len = sqrt4(ptx * ptx + pty * pty + ptz * ptz);
     const auto capped = pt_len > coulomb;
-    const Lane4 shrink = coulomb / pt_len;
+    const L shrink = coulomb / pt_len;
     ptx = select4(ptx * shrink, ptx, capped);
     pty = select4(pty * shrink, pty, capped);
     ptz = select4(ptz * shrink, ptz, capped);
@@ -153,11 +163,11 @@ struct LanesLaw {
   // Rolling friction, constant directional torque opposing the relative rolling of i on j.
   out.mx = out.my = out.mz = zero;
   if (p.mu_r > 0) {
-    const Lane4 w_n = k.wx * k.nx + k.wy * k.ny + k.wz * k.nz;
-    const Lane4 wtx = k.wx - w_n * k.nx, wty = k.wy - w_n * k.ny, wtz = k.wz - w_n * k.nz;
-    const Lane4 w_len = sqrt4(wtx * wtx + wty * wty + wtz * wtz);
+    const L w_n = k.wx * k.nx + k.wy * k.ny + k.wz * k.nz;
+    const L wtx = k.wx - w_n * k.nx, wty = k.wy - w_n * k.ny, wtz = k.wz - w_n * k.nz;
+    const L w_len = sqrt4(wtx * wtx + wty * wty + wtz * wtz);
     const auto rolling = w_len > 1e-12;
-    const Lane4 s = -(p.mu_r * k.R_bar * F_cn / w_len);
+    const L s = -(p.mu_r * k.R_bar * F_cn / w_len);
     out.mx = select4(s * wtx, zero, rolling);
     out.my = select4(s * wty, zero, rolling);
     out.mz = select4(s * wtz, zero, rolling);
