@@ -84,11 +84,14 @@ void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, ThreadTeam* 
       kickBody(bodies, b, 0.5 * dt);
       driftBody(bodies, b, dt);
     }
-    for (int b = begin; b < end; ++b) {
-      if (bounds)
-        placeActiveSpheres(bodies, spheres, b, moved);
-      else
-        placeSpheres(bodies, spheres, b, moved);
+    if (bounds) {
+      // The bounds after all the placing, for the same reason: each is a chain of a quaternion product and
+      // two square roots, which the processor overlaps with the next bodies' only without the placing in
+      // between. The bounds are added in the same order, so `moved` is the same.
+      for (int b = begin; b < end; ++b) placeActiveSpheres(bodies, spheres, b);
+      for (int b = begin; b < end; ++b) boundSphereMotion(bodies, b, moved);
+    } else {
+      for (int b = begin; b < end; ++b) placeSpheres(bodies, spheres, b, moved);
     }
     slots[t].moved = moved;
   });

@@ -273,8 +273,9 @@ void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, ThreadTeam* 
 void updateSpheres(Bodies& bodies, Spheres& spheres, ThreadTeam* team);  // every sphere placed, body ω, exact `moved`
 void placeSpheres(Bodies& bodies, Spheres& spheres, int b, SphereMotion& moved);  // the same for body b; its
                                                     // spheres' displacements added (largest: squared)
-void placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b, SphereMotion& moved);  // body ω, active spheres
-                                                    // placed; bounds of its spheres' displacements added
+void placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b);  // body ω, active spheres placed
+void boundSphereMotion(const Bodies& bodies, int b, SphereMotion& moved);  // bounds of body b's spheres'
+                                                    // displacements since the reference added
 void findActiveSpheres(const Bodies& bodies, Spheres& spheres, const PairContacts& pairs,
                        const WallContacts& wall_contacts);  // the active lists, after a list build
 bool listsNeedRebuild(const Spheres& spheres, const Walls& walls, double skin);  // may a gap have closed by the skin?

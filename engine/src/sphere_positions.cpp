@@ -44,7 +44,7 @@ int placeFourAtATime(const Mat3& R, const Vec3& x, Spheres& spheres, int a, int 
 
 }  // namespace
 
-void placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b, SphereMotion& moved) {
+void placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b) {
   const Mat3 R = bodies.q[b].toRotationMatrix();
   bodies.w[b] = R * bodies.L_body[b].cwiseProduct(bodies.inv_inertia[b]);
   int a = spheres.active_begin[b];
@@ -53,6 +53,9 @@ void placeActiveSpheres(Bodies& bodies, Spheres& spheres, int b, SphereMotion& m
   a = placeFourAtATime(R, bodies.x[b], spheres, a, end);
 #endif
   for (; a < end; ++a) spheres.pos[spheres.active[a]] = bodies.x[b] + R * spheres.shape_local[spheres.active_local[a]];
+}
+
+void boundSphereMotion(const Bodies& bodies, int b, SphereMotion& moved) {
   // Since the reference: a sphere at distance l from the centre moves by at most |dx| + 2 sin(theta/2) l when
   // the body moves by dx and turns by theta; sin(theta/2) is the length of the vector part of the turn's
   // quaternion. The margin covers rounding.
