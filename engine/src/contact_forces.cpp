@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "lane4x2.hpp"
 #include "vec3_lanes.hpp"
 #include "simulation_state.hpp"
 
@@ -38,6 +39,25 @@ struct ContactSink {
   }
 };
 
+// The effective radius and mass that every contact shares when the element spheres have one radius and the
+// bodies one mass (the bench's beds, most jobs): then taken once for a batch instead of a division each for
+// every group of four; the same operations on the same numbers, so the same bits.
+struct OnePairKind {
+  bool radius = false, mass = false;
+  double R_bar = 0, m_bar = 0;  ///< of a sphere pair
+  double wall_m_bar = 0;        ///< of a sphere-wall contact
+
+  OnePairKind(const Bodies& bodies, const Spheres& spheres) {
+    const double r = spheres.min_radius, inv_mass = bodies.inv_mass.empty() ? 0 : bodies.inv_mass[0];
+    radius = spheres.min_radius == spheres.max_radius;
+    mass = !bodies.inv_mass.empty();
+    for (const double b : bodies.inv_mass) mass &= b == inv_mass;
+    R_bar = r * r / (r + r);
+    m_bar = 1.0 / (inv_mass + inv_mass);
+    wall_m_bar = 1.0 / inv_mass;
+  }
+};
+
 // Touching contacts waiting for their kinematics and law, in groups of four lanes: their indices, and a pair's
 // separation or a wall contact's normal and overlap, each field in an array of its own, so that a group's
 // four load as one vector. Evaluated when full: the kinematics of a group from gathers of the bodies' vectors
@@ -53,9 +73,11 @@ struct LaneBatch {
   ContactSink sink;
 
   // The last group's unused slots as copies of its first, so that they gather valid data and compute
-  // something finite; their results are not written. Returns the number of groups.
+  // something finite; their results are not written; with kGroups = 2 a whole group of copies too, when the
+  // count of groups is odd. Returns the number of groups.
+  template <int kGroups = 1>
   int pad() {
-    const int groups = (count + 3) / 4, from = 4 * (groups - 1);
+    const int groups = kGroups * ((count + 4 * kGroups - 1) / (4 * kGroups)), from = 4 * ((count + 3) / 4 - 1);
     for (int s = count; s < 4 * groups; ++s) {
       index[s] = index[from];
       for (double* field : geometry) field[s] = field[from];
@@ -67,10 +89,18 @@ struct LaneBatch {
   template <bool kTwoBodies, bool kSeveralThreads>
   [[gnu::always_inline]] void evaluateAndAdd(int s, ContactLanes& k, const Vec3Lanes& arm_i, const Vec3Lanes& arm_j,
                                              const int (&body_i)[4], const int (&body_j)[4],
-                                             const PairParameters& law, double dt, std::vector<ContactOutput>& out,
+                                             const LanesLaw& law, double dt, std::vector<ContactOutput>& out,
                                              std::vector<Vec3>& history) {
     ContactLanesOut f;
     evaluateContactLanes(k, law, dt, f);
+    add<kTwoBodies, kSeveralThreads>(s, k, f, arm_i, arm_j, body_i, body_j, out, history);
+  }
+
+  // The group of slots s..s+3 after its law: each of its contacts' output, history and terms in turn.
+  template <bool kTwoBodies, bool kSeveralThreads>
+  [[gnu::always_inline]] void add(int s, const ContactLanes& k, const ContactLanesOut& f, const Vec3Lanes& arm_i,
+                                  const Vec3Lanes& arm_j, const int (&body_i)[4], const int (&body_j)[4],
+                                  std::vector<ContactOutput>& out, std::vector<Vec3>& history) {
     const Vec3Lanes force{f.fx, f.fy, f.fz}, rolling{f.mx, f.my, f.mz};
     Lane4 output[4];  // each contact's ContactOutput: force_i, overlap
     transpose(f.fx, f.fy, f.fz, k.overlap, output);
@@ -106,59 +136,88 @@ struct LaneBatch {
 struct PairBatch : LaneBatch<512> {
   Lane4 largest = {0, 0, 0, 0};  ///< largest overlap of the pairs evaluated, lane by lane
 
+  // The kinematics of the group of slots s..s+3 (and its bodies, and the arms its torques take).
+  template <bool kPeriodic>
+  [[gnu::always_inline]] void kinematics(int s, const Bodies& bodies, const Spheres& spheres, const PairContacts& pairs,
+                                         const double* damping, const OnePairKind& one, Lane4 r, Lane4 one_R_bar,
+                                         Lane4 one_m_bar, ContactLanes& k, Vec3Lanes& arm_i, Vec3Lanes& arm_j,
+                                         int (&body_i)[4], int (&body_j)[4]) {
+    const long* c = index + s;
+    const int sphere_i[4] = {pairs.first[c[0]], pairs.first[c[1]], pairs.first[c[2]], pairs.first[c[3]]};
+    const int sphere_j[4] = {pairs.list.partner[c[0]], pairs.list.partner[c[1]], pairs.list.partner[c[2]],
+                             pairs.list.partner[c[3]]};
+    for (int l = 0; l < 4; ++l) {
+      body_i[l] = pairs.bodies[c[l]][0];
+      body_j[l] = pairs.bodies[c[l]][1];
+    }
+    // As the scalar kinematics: d / |d|, the overlap, the contact point, the arms from the bodies' centres
+    // (across a periodic boundary sphere j's image sits at pos[i] + d), v_j + w_j x arm_j - v_i - w_i x arm_i.
+    const Vec3Lanes pos_i = gather(spheres.pos.data(), sphere_i), pos_j = gather(spheres.pos.data(), sphere_j);
+    Vec3Lanes d;
+    Lane4 dist2;
+    if constexpr (kPeriodic) {
+      d = {load4(geometry[0] + s), load4(geometry[1] + s), load4(geometry[2] + s)};
+      dist2 = load4(geometry[3] + s);
+    } else {
+      d = pos_j - pos_i;
+      dist2 = d.x * d.x + d.y * d.y + d.z * d.z;
+    }
+    const Lane4 dist = sqrt4(dist2);
+    const Lane4 ri = one.radius ? r : gather(spheres.radius.data(), sphere_i);
+    const Lane4 rj = one.radius ? r : gather(spheres.radius.data(), sphere_j);
+    const Vec3Lanes normal = d / dist;
+    const Lane4 overlap = ri + rj - dist;
+    const Vec3Lanes point = pos_i + (ri - 0.5 * overlap) * normal;
+    arm_i = point - gather(bodies.x.data(), body_i);
+    arm_j = (pos_j - gather(bodies.x.data(), body_j)) + (point - pos_i - d);
+    const Vec3Lanes v_i = gather(bodies.v.data(), body_i), v_j = gather(bodies.v.data(), body_j);
+    const Vec3Lanes w_i = gather(bodies.w.data(), body_i), w_j = gather(bodies.w.data(), body_j);
+    const Vec3Lanes v = v_j + cross(w_j, arm_j) - v_i - cross(w_i, arm_i), w = w_i - w_j;
+    const Vec3Lanes t = gather(pairs.history.data(), c);
+    Lane4 R_bar = one_R_bar, m_bar = one_m_bar;
+    if (!one.radius) R_bar = ri * rj / (ri + rj);
+    if (!one.mass) m_bar = 1.0 / (gather(bodies.inv_mass.data(), body_i) + gather(bodies.inv_mass.data(), body_j));
+    k = {normal.x, normal.y, normal.z, overlap, R_bar, m_bar, v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
+         damping ? gather(damping, c) : Lane4{1, 1, 1, 1}};
+    largest = select4(overlap, largest, largest < overlap);
+  }
+
   // Never inlined, like WallBatch::flush: the one compiled copy serves every call. With kPeriodic the pairs'
   // separations (minimum images) were stored by touchingPairs; without, d = pos_j - pos_i is taken again here
   // from the centres the kinematics gather anyway.
   template <bool kPeriodic>
-  __attribute__((noinline)) void flush(const PairParameters& law, double dt, const Bodies& bodies,
+  __attribute__((noinline)) void flush(const PairParameters& parameters, double dt, const Bodies& bodies,
                                        const Spheres& spheres, PairContacts& pairs, const double* damping,
-                                       bool one_radius) {
+                                       const OnePairKind& one) {
     if (count == 0) return;
-    const int groups = pad();
+    const int groups = pad<2>();
+    const LanesLaw law(parameters);
     const Lane4 r = Lane4{0, 0, 0, 0} + spheres.min_radius;
-    for (int g = 0; g < groups; ++g) {
-      const int s = 4 * g;
-      const long* c = index + s;
-      const int sphere_i[4] = {pairs.first[c[0]], pairs.first[c[1]], pairs.first[c[2]], pairs.first[c[3]]};
-      const int sphere_j[4] = {pairs.list.partner[c[0]], pairs.list.partner[c[1]], pairs.list.partner[c[2]],
-                               pairs.list.partner[c[3]]};
-      const int body_i[4] = {pairs.bodies[c[0]][0], pairs.bodies[c[1]][0], pairs.bodies[c[2]][0], pairs.bodies[c[3]][0]};
-      const int body_j[4] = {pairs.bodies[c[0]][1], pairs.bodies[c[1]][1], pairs.bodies[c[2]][1], pairs.bodies[c[3]][1]};
-      // As the scalar kinematics: d / |d|, the overlap, the contact point, the arms from the bodies' centres
-      // (across a periodic boundary sphere j's image sits at pos[i] + d), v_j + w_j x arm_j - v_i - w_i x arm_i.
-      const Vec3Lanes pos_i = gather(spheres.pos.data(), sphere_i), pos_j = gather(spheres.pos.data(), sphere_j);
-      Vec3Lanes d;
-      Lane4 dist2;
-      if constexpr (kPeriodic) {
-        d = {load4(geometry[0] + s), load4(geometry[1] + s), load4(geometry[2] + s)};
-        dist2 = load4(geometry[3] + s);
-      } else {
-        d = pos_j - pos_i;
-        dist2 = d.x * d.x + d.y * d.y + d.z * d.z;
+    const Lane4 one_R_bar = Lane4{0, 0, 0, 0} + one.R_bar, one_m_bar = Lane4{0, 0, 0, 0} + one.m_bar;
+    for (int g = 0; g < groups; g += 2) {
+      // Two groups' kinematics, their laws side by side in eight lanes, then each group's results in turn.
+      ContactLanes k[2];
+      Vec3Lanes arm_i[2], arm_j[2];
+      int body_i[2][4], body_j[2][4];
+      for (int h = 0; h < 2; ++h)
+        kinematics<kPeriodic>(4 * (g + h), bodies, spheres, pairs, damping, one, r, one_R_bar, one_m_bar, k[h],
+                              arm_i[h], arm_j[h], body_i[h], body_j[h]);
+      ContactLanesOf<Lane4x2> both = sideBySide(k[0], k[1]);
+      ContactLanesOutOf<Lane4x2> f_both;
+      evaluateContactLanes(both, law, dt, f_both);
+      ContactLanesOut f[2];
+      histories(both, k[0], k[1]);
+      halves(f_both, f[0], f[1]);
+      for (int h = 0; h < 2; ++h) {
+        const int s = 4 * (g + h);
+        if (s >= count) break;  // a group of copies
+        // One loop for each kind of sink: with the test inside it, the compiler merged the two ways of adding
+        // into one slower for both.
+        if (sink.shares)
+          add<true, true>(s, k[h], f[h], arm_i[h], arm_j[h], body_i[h], body_j[h], pairs.out, pairs.history);
+        else
+          add<true, false>(s, k[h], f[h], arm_i[h], arm_j[h], body_i[h], body_j[h], pairs.out, pairs.history);
       }
-      const Lane4 dist = sqrt4(dist2);
-      const Lane4 ri = one_radius ? r : gather(spheres.radius.data(), sphere_i);
-      const Lane4 rj = one_radius ? r : gather(spheres.radius.data(), sphere_j);
-      const Vec3Lanes normal = d / dist;
-      const Lane4 overlap = ri + rj - dist;
-      const Vec3Lanes point = pos_i + (ri - 0.5 * overlap) * normal;
-      const Vec3Lanes arm_i = point - gather(bodies.x.data(), body_i);
-      const Vec3Lanes arm_j = (pos_j - gather(bodies.x.data(), body_j)) + (point - pos_i - d);
-      const Vec3Lanes v_i = gather(bodies.v.data(), body_i), v_j = gather(bodies.v.data(), body_j);
-      const Vec3Lanes w_i = gather(bodies.w.data(), body_i), w_j = gather(bodies.w.data(), body_j);
-      const Vec3Lanes v = v_j + cross(w_j, arm_j) - v_i - cross(w_i, arm_i), w = w_i - w_j;
-      const Vec3Lanes t = gather(pairs.history.data(), c);
-      ContactLanes k{normal.x, normal.y, normal.z, overlap, ri * rj / (ri + rj),
-                     1.0 / (gather(bodies.inv_mass.data(), body_i) + gather(bodies.inv_mass.data(), body_j)),
-                     v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
-                     damping ? gather(damping, c) : Lane4{1, 1, 1, 1}};
-      largest = select4(overlap, largest, largest < overlap);
-      // One loop for each kind of sink: with the test inside it, the compiler merged the two ways of adding
-      // into one slower for both.
-      if (sink.shares)
-        evaluateAndAdd<true, true>(s, k, arm_i, arm_j, body_i, body_j, law, dt, pairs.out, pairs.history);
-      else
-        evaluateAndAdd<true, false>(s, k, arm_i, arm_j, body_i, body_j, law, dt, pairs.out, pairs.history);
     }
     count = 0;
   }
@@ -169,11 +228,13 @@ struct WallBatch : LaneBatch<32> {
   alignas(32) int sphere[32], wall[32], body[32];
   alignas(32) double radius[32];
 
-  __attribute__((noinline)) void flush(const PairParameters& law, double dt, const Bodies& bodies,
+  __attribute__((noinline)) void flush(const PairParameters& parameters, double dt, const Bodies& bodies,
                                        const Spheres& spheres, WallContacts& contacts, const Walls& walls,
-                                       const double* damping) {
+                                       const double* damping, const OnePairKind& one) {
     if (count == 0) return;
     const int groups = pad(), from = 4 * (groups - 1);
+    const LanesLaw law(parameters);
+    const Lane4 one_m_bar = Lane4{0, 0, 0, 0} + one.wall_m_bar;
     for (int s = count; s < 4 * groups; ++s) {
       sphere[s] = sphere[from];
       wall[s] = wall[from];
@@ -190,8 +251,9 @@ struct WallBatch : LaneBatch<32> {
       const Vec3Lanes w = gather(bodies.w.data(), b);
       const Vec3Lanes v = gather(walls.velocity.data(), wall + s) - gather(bodies.v.data(), b) - cross(w, arm);
       const Vec3Lanes t = gather(contacts.history.data(), index + s);
-      ContactLanes k{normal.x, normal.y, normal.z, overlap, r, 1.0 / gather(bodies.inv_mass.data(), b),
-                     v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
+      Lane4 m_bar = one_m_bar;
+      if (!one.mass) m_bar = 1.0 / gather(bodies.inv_mass.data(), b);
+      ContactLanes k{normal.x, normal.y, normal.z, overlap, r, m_bar, v.x, v.y, v.z, w.x, w.y, w.z, t.x, t.y, t.z,
                      damping ? gather(damping, index + s) : Lane4{1, 1, 1, 1}};
       if (sink.shares)
         evaluateAndAdd<false, true>(s, k, arm, arm, b, b, law, dt, contacts.out, contacts.history);
@@ -295,21 +357,20 @@ void touchingPairs(const Periodicity& periodicity, const Spheres& spheres, PairC
 
 // Called by every member of the team with its share of the pairs; `largest` is the member's own.
 void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& spheres, PairContacts& pairs,
-                        long begin, long end, double& largest, ContactSink sink) {
+                        long begin, long end, const OnePairKind& one, double& largest, ContactSink sink) {
   const double dt = m.settings.time_step;
   PairBatch batch;
   batch.sink = sink;
-  const bool one_radius = spheres.min_radius == spheres.max_radius;  // mono-sized element spheres
   const double r = spheres.min_radius;
   const double* damping = m.particle_pair.damping_per_pair ? pairs.damping.data() : nullptr;
   auto chunks = [&]<bool kPeriodic>() {
     for (long chunk = begin; chunk < end; chunk += PairBatch::kCapacity) {
       const long chunk_end = std::min<long>(end, chunk + PairBatch::kCapacity);
-      if (one_radius)
+      if (one.radius)
         touchingPairs<kPeriodic, true>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
       else
         touchingPairs<kPeriodic, false>(m.periodicity, spheres, pairs, chunk, chunk_end, r, batch);
-      batch.template flush<kPeriodic>(m.particle_pair, dt, bodies, spheres, pairs, damping, one_radius);
+      batch.template flush<kPeriodic>(m.particle_pair, dt, bodies, spheres, pairs, damping, one);
     }
   };
   if (m.periodicity.any())
@@ -320,15 +381,15 @@ void sphereSphereForces(const Model& m, const Bodies& bodies, const Spheres& sph
 }
 
 void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spheres, WallContacts& contacts,
-                      const Walls& walls, long begin, long end, double& largest, ContactSink sink) {
+                      const Walls& walls, long begin, long end, const OnePairKind& one, double& largest,
+                      ContactSink sink) {
   const double dt = m.settings.time_step;
   WallBatch batch;
   batch.sink = sink;
-  const bool one_radius = spheres.min_radius == spheres.max_radius;  // as in sphereSphereForces
   const double* damping = m.wall_pair.damping_per_pair ? contacts.damping.data() : nullptr;
   for (long c = begin; c < end; ++c) {
     const int i = contacts.sphere[c], wall = contacts.wall[c];
-    const double r = one_radius ? spheres.min_radius : spheres.radius[i];
+    const double r = one.radius ? spheres.min_radius : spheres.radius[i];
     Vec3 normal;
     const double overlap = walls.geometry[wall].overlap(walls.shift[wall], spheres.pos[i], r, normal);
     if (overlap <= 0) {
@@ -349,10 +410,10 @@ void sphereWallForces(const Model& m, const Bodies& bodies, const Spheres& spher
     batch.geometry[2][l] = normal.z();
     batch.geometry[3][l] = overlap;
     batch.radius[l] = r;
-    if (batch.count == WallBatch::kCapacity) batch.flush(m.wall_pair, dt, bodies, spheres, contacts, walls, damping);
+    if (batch.count == WallBatch::kCapacity) batch.flush(m.wall_pair, dt, bodies, spheres, contacts, walls, damping, one);
     largest = std::max(largest, overlap);
   }
-  batch.flush(m.wall_pair, dt, bodies, spheres, contacts, walls, damping);
+  batch.flush(m.wall_pair, dt, bodies, spheres, contacts, walls, damping, one);
 }
 
 // Member u's mixed bodies: their sums from the shares every member listed for u, pairs before walls and members
@@ -412,6 +473,7 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
     int bad = 0;
   };
   Slot slots[ThreadTeam::kMaxSize];
+  const OnePairKind one(bodies, spheres);
   if (m.particle_pair.damping_per_pair || m.wall_pair.damping_per_pair)
     pairDampingShares(m, bodies, spheres, pairs, wall_contacts, walls, team);
   if (members == 1) {
@@ -419,8 +481,8 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
     std::fill(bodies.T.begin(), bodies.T.end(), Vec3::Zero());
     const ContactSink sums{bodies.F_contact.data(), bodies.T.data()};
     double largest = 0;
-    sphereSphereForces(m, bodies, spheres, pairs, 0, pair_count, largest, sums);
-    sphereWallForces(m, bodies, spheres, wall_contacts, walls, 0, wall_count, largest, sums);
+    sphereSphereForces(m, bodies, spheres, pairs, 0, pair_count, one, largest, sums);
+    sphereWallForces(m, bodies, spheres, wall_contacts, walls, 0, wall_count, one, largest, sums);
     stats.max_overlap = std::max(stats.max_overlap, largest);
     int bad = -1;
     for (int b = 0; b < n; ++b) {
@@ -450,10 +512,10 @@ int computeForces(const Model& m, Bodies& bodies, const Spheres& spheres, PairCo
       shares->to.resize(nt);
       for (std::vector<BodyShare>& list : shares->to) list.clear();
     }
-    sphereSphereForces(m, bodies, spheres, pairs, split.pair_start[t], split.pair_start[t + 1], largest,
+    sphereSphereForces(m, bodies, spheres, pairs, split.pair_start[t], split.pair_start[t + 1], one, largest,
                        ContactSink{bodies.F_contact.data(), bodies.T.data(), &pairs.shares[t], &split, t});
-    sphereWallForces(m, bodies, spheres, wall_contacts, walls, split.wall_start[t], split.wall_start[t + 1], largest,
-                     ContactSink{bodies.F_contact.data(), bodies.T.data(), &wall_contacts.shares[t], &split, t});
+    sphereWallForces(m, bodies, spheres, wall_contacts, walls, split.wall_start[t], split.wall_start[t + 1], one,
+                     largest, ContactSink{bodies.F_contact.data(), bodies.T.data(), &wall_contacts.shares[t], &split, t});
     team->barrier();
     sumBodies(bodies, pairs, wall_contacts, nt, t);
     int bad = n;
