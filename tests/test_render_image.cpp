@@ -88,6 +88,27 @@ TEST(RenderImage, OrientationPictureHasTheBedInTheMiddleAndItsKey) {
   EXPECT_GT(dark, 500);
 }
 
+TEST(RenderImage, ALongTitleFitsThePicture) {
+  // A study member's picture is titled with the study's and the member's names: at the picture's font size
+  // such a title is wider than the picture, and is drawn smaller rather than cut at both edges.
+  PackingImageSettings settings;
+  settings.width = 640;
+  settings.height = 480;
+  PackingFrame long_name = frame();
+  long_name.name = "paper-container-stiff-n5/width=0.12_depth=0.12_count=900_seed=3";
+  const RgbImage image = decodePng(kept("long_title.png", packingPng(constructed::randomLattice(4, 4, 2), long_name, settings)));
+  const auto dark = [&](int x0, int x1) {
+    int n = 0;
+    for (int y = 0; y < image.height / 12; ++y)
+      for (int x = x0; x < x1; ++x)
+        if (image.at(x, y)[0] < 80 && image.at(x, y)[1] < 80 && image.at(x, y)[2] < 80) ++n;
+    return n;
+  };
+  EXPECT_GT(dark(0, image.width), 300);                              // the title is drawn
+  EXPECT_EQ(dark(0, image.width / 100), 0);                          // and clear of the left edge
+  EXPECT_EQ(dark(image.width - image.width / 100, image.width), 0);  // and of the right
+}
+
 TEST(RenderImage, CoordinationPictureHasADiscreteColourBar) {
   PackingImageSettings settings;
   settings.color_by = ImageColoring::Coordination;

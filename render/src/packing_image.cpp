@@ -18,6 +18,7 @@
 #include <vtkRenderer.h>
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
+#include <vtkTextRenderer.h>
 
 #include <algorithm>
 #include <cmath>
@@ -43,6 +44,19 @@ std::optional<ImageColoring> imageColoringFromName(std::string_view name) {
 }
 
 namespace {
+
+/// The title's font size: `wanted`, or less so that the title fits within `max_width` pixels (a study
+/// member's name is long enough to run off both edges of a picture at the wanted size).
+int fittedFontSize(vtkTextProperty& tp, const std::string& text, int wanted, int max_width, int dpi) {
+  vtkTextRenderer* measure = vtkTextRenderer::GetInstance();
+  int size = wanted;
+  for (; size > 8; --size) {
+    tp.SetFontSize(size);
+    int box[4];
+    if (!measure || !measure->GetBoundingBox(&tp, text, box, dpi) || box[1] - box[0] <= max_width) break;
+  }
+  return size;
+}
 
 std::string titleOf(const PackingFrame& frame) {
   char text[256];
@@ -222,9 +236,9 @@ std::vector<std::uint8_t> packingPng(const Snapshot& snapshot, const PackingFram
     vtkNew<vtkTextActor> heading;
     heading->SetInput(title.c_str());
     vtkTextProperty* tp = heading->GetTextProperty();
-    tp->SetFontSize(std::max(12, height / 28));
     tp->SetColor(0.05, 0.05, 0.05);
     tp->BoldOn();
+    tp->SetFontSize(fittedFontSize(*tp, title, std::max(12, height / 28), width * 96 / 100, window.GetDPI()));
     tp->SetJustificationToCentered();
     tp->SetVerticalJustificationToCentered();
     heading->SetDisplayPosition(width / 2, static_cast<int>(height * (1 - band / 2)));
