@@ -11,10 +11,10 @@ record of the vibration. Only the standard library is used.
 """
 import argparse
 import csv
-import json
 import statistics
-import sys
 from pathlib import Path
+
+from study_members import members_by_point, point_order, study_name
 
 
 def phase_means(series, frequency, cycles, bins):
@@ -37,23 +37,18 @@ def main():
     parser.add_argument("--cycles", type=float, default=20)
     parser.add_argument("--bins", type=int, default=4)
     args = parser.parse_args()
-    groups, names, fields = {}, [], None
-    for out in args.out:
-        names.append(json.load(open(out / "study.json"))["name"])
-        members = list(csv.DictReader(open(out / "members.csv")))
-        fields = [k for k in members[0] if "." in k]  # the varied job fields, e.g. vibration.gamma
-        for m in members:
-            if m["status"] != "done":
-                continue
-            folder = out / "members" / m["name"]
-            job = json.load(open(folder / "job.json"))
+    groups, fields = members_by_point(args.out)
+    names = [study_name(out) for out in args.out]
+    means_by_point = {}
+    for key, members in groups.items():
+        for folder, job in members:
             means = phase_means(folder / "series.csv", job["vibration"]["frequency"], args.cycles, args.bins)
             if means:
-                groups.setdefault(tuple(m[f] for f in fields), []).append(means)
+                means_by_point.setdefault(key, []).append(means)
     print(f"{', '.join(names)}: density by phase (last {args.cycles:g} cycles, {args.bins} parts of a cycle)")
     print("\t".join(fields + ["n"] + [f"phase {b}/{args.bins}" for b in range(args.bins)]))
-    for key in sorted(groups, key=lambda k: [float(v) if v.replace(".", "", 1).isdigit() else v for v in k]):
-        rows = groups[key]
+    for key in sorted(means_by_point, key=point_order):
+        rows = means_by_point[key]
         cols = []
         for b in range(args.bins):
             values = [r[b] for r in rows]
