@@ -312,7 +312,7 @@ TEST(Study, ExampleStudiesReadAndExpand) {
     EXPECT_GE(study.members.size(), 3u) << entry.path();
     ++studies;
   }
-  EXPECT_EQ(studies, 24);
+  EXPECT_EQ(studies, 25);
 }
 
 // ---- the command ----
