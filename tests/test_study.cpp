@@ -380,6 +380,49 @@ TEST_F(StudyCommand, KilledStudyRunAgainSkipsFinishedMembersAndEndsAsAnUninterru
   EXPECT_NE(refused.err.find("holds another study"), std::string::npos) << refused.err;
 }
 
+// A study stopped with SIGTERM (a scheduler's or a user's kill) stops its running member at its next step with a
+// checkpoint and exits 1 saying how to go on, instead of dying with the work since the last periodic checkpoint.
+TEST_F(StudyCommand, SigtermStopsTheRunningMemberWithACheckpointAndExits1) {
+  auto s = tinyStudy();
+  s["vary"]["vibration.gamma"] = {1};
+  s["seeds"] = 1;
+  s["base"]["vibration"]["cycles"] = 2000;  // far longer than the test waits: the member is running when stopped
+  s["base"]["output"]["checkpoint_every"] = 3600;  // no periodic checkpoint: the one found is the stop's
+  std::ofstream(dir_ / "long.json") << s.dump();
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::chdir(dir_.c_str());
+    if (std::FILE* f = std::freopen("stderr.txt", "w", stderr); !f) ::_exit(126);
+    ::execl(CUBEPACK_BINARY, CUBEPACK_BINARY, "study", "long.json", "--out", "stopped", "--parallel", "1",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const fs::path member = dir_ / "stopped" / "members" / "gamma=1_seed=1";
+  auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(member / "series.csv") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(member / "series.csv")) << "the member did not start";
+  ::kill(child, SIGTERM);
+  int status = 0;
+  deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (::waitpid(child, &status, WNOHANG) == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (!WIFEXITED(status) && !WIFSIGNALED(status)) {
+    ::kill(child, SIGKILL);
+    ::waitpid(child, &status, 0);
+    FAIL() << "the study did not stop within a minute of SIGTERM";
+  }
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const std::string err = cli_support::readText(dir_ / "stderr.txt");
+  EXPECT_NE(err.find("stopped before its end"), std::string::npos) << err;
+  EXPECT_NE(err.find("--resume"), std::string::npos) << err;
+  EXPECT_TRUE(fs::exists(member / "checkpoint.h5"));
+  EXPECT_FALSE(fs::exists(member / "result.h5"));
+  EXPECT_EQ(cli_support::readText(dir_ / "stopped" / "members.csv").find(",done,"), std::string::npos);
+}
+
 TEST_F(StudyCommand, ValidatePrintsTheFilledStudyAndItsMembers) {
   const auto o = cli_support::runIn(dir_, CUBEPACK_BINARY, "validate tiny.json");
   ASSERT_EQ(o.code, 0) << o.err;

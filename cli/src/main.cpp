@@ -12,7 +12,7 @@
 
 namespace {
 
-/// Set by SIGTERM during `cubepack run`.
+/// Set by SIGTERM during `cubepack run`, by SIGTERM or SIGINT during `cubepack study`.
 volatile std::sig_atomic_t stop_signalled = 0;
 
 }  // namespace
@@ -139,6 +139,11 @@ int main(int argc, char** argv) {
     }
     study_options.progress = ProgressMeter::styleFor(stderr);
     study_options.slurm = study_executor == "slurm";
+    // SIGTERM or Ctrl-C stops the running members at their next step with a checkpoint, and the study returns;
+    // `cubepack study --resume` goes on from there instead of from the members' last periodic checkpoints.
+    std::signal(SIGTERM, [](int) { stop_signalled = 1; });
+    std::signal(SIGINT, [](int) { stop_signalled = 1; });
+    study_options.stop_requested = [] { return stop_signalled != 0; };
     return studyCommand(study_options, std::cout, std::cerr);
   }
   return kExitBadInput;

@@ -45,6 +45,7 @@ int studyCommand(const StudyCommandOptions& options, std::ostream& out, std::ost
   run.out = folder;
   run.parallel = options.parallel;
   run.threads = options.threads;
+  run.stop_requested = options.stop_requested;
   bool line_open = false;
   int last_done = -1, last_pours_done = -1;
   run.on_progress = [&](const StudyProgress& p) {

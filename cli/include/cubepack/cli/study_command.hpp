@@ -2,6 +2,7 @@
 // `cubepack study`: run a study (a parameter sweep with seeds) on this machine, resumably, or submit it to Slurm.
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 
@@ -20,6 +21,7 @@ struct StudyCommandOptions {
   int max_members = StudyLimits{}.max_members;  ///< members the study may have
   ProgressMeter::Style progress = ProgressMeter::Style::Silent;
   bool slurm = false;                          ///< submit it to Slurm (slurm_study.hpp) instead of running it here
+  std::function<bool()> stop_requested;        ///< when true, the running members checkpoint and the study returns
   cluster::BatchSettings slurm_batch;          ///< with `slurm`: partition, #SBATCH options, set-up, cubepack's path
 };
 
