@@ -62,12 +62,8 @@ void kickBody(Bodies& bodies, int b, double h) {
 }
 
 bool finiteBody(const Bodies& bodies, int b) {
-  // c - c is 0 for a finite c and not a number for an infinite one or one that is not a number, and a sum
-  // with such a term is not a number: one test of thirteen differences instead of thirteen tests.
-  const Vec3 &x = bodies.x[b], &v = bodies.v[b], &L = bodies.L_body[b];
-  const Eigen::Vector4d& q = bodies.q[b].coeffs();
-  const double zero_if_finite = ((x - x) + (v - v) + (L - L)).sum() + (q - q).sum();
-  return zero_if_finite == 0;
+  return bodies.x[b].allFinite() && bodies.v[b].allFinite() && bodies.L_body[b].allFinite() &&
+         bodies.q[b].coeffs().allFinite();
 }
 
 void kickDriftAndPlace(Bodies& bodies, Spheres& spheres, double dt, ThreadTeam* team) {
